@@ -358,6 +358,65 @@ fn key_table_covers_the_schema() {
         "",
         &mut found,
     );
+    // wave measurement: sensors of every kind, the record, a front, the network
+    let waves = format!(
+        "{FULL_2D}{}",
+        r#"
+[[sensors]]
+name = "a1"
+kind = "accelerometer"
+particle = 0
+axis = [0.0, 1.0]
+rate = 2e5
+sensitivity = 0.01
+
+[[sensors]]
+name = "a2"
+kind = "accelerometer"
+position = [0.05, 0.05]
+radius = 0.01
+
+[[sensors]]
+name = "plate"
+kind = "wall_force"
+wall = "plate"
+
+[[sensors]]
+name = "s"
+kind = "stress"
+lo = [0.0, 0.0]
+hi = [0.1, 0.05]
+thickness = 3e-3
+
+[record]
+rate = 1e5
+trigger_channel = "a2"
+trigger_level = 0.1
+slope = "either"
+pre_samples = 100
+post_samples = 1000
+csv = false
+
+[front]
+wall = "shaker"
+origin = [0.0, 0.0]
+direction = [0.0, 1.0]
+first = 0.01
+width = 0.006
+slabs = 10
+quantity = "stress"
+rate = 1e6
+threshold = 0.05
+window = [0.0, 0.05]
+"#
+    )
+    .replace("[simulation]\n", "[output]\nnetwork = true\n\n[simulation]\n");
+    let l = scenario::load_str("waves.toml", &waves, &[]).expect("the wave sections parse");
+    paths(
+        &toml::Value::Table(l.scenario.to_toml().parse().unwrap()),
+        "",
+        &mut found,
+    );
     let documented: BTreeSet<String> = keys::KEYS.iter().map(|k| k.key.to_string()).collect();
     let undocumented: Vec<_> = found.difference(&documented).collect();
     assert!(

@@ -283,6 +283,12 @@ pub const KEYS: &[KeyDoc] = &[
         "\"auto\"",
         "Also write the time series as CSV; \"auto\" = when particles × samples ≤ 200,000."
     ),
+    k!(
+        "output.network",
+        "—",
+        "false",
+        "2-D/3-D: write the contact force network at `vtk_frames` frames (`network/contacts_NNNNN.csv`, the input of `grainwave photoelastic render`, and VTK lines)."
+    ),
     k!("output.plots", "—", "true", "Write plots (PNG and SVG)."),
     k!(
         "output.profiles",
@@ -512,6 +518,145 @@ pub const KEYS: &[KeyDoc] = &[
         "—",
         "false",
         "Explicit particle: held fixed."
+    ),
+    k!("sensors.name", "—", "required", "Channel name (unique)."),
+    k!(
+        "sensors.kind",
+        "—",
+        "required",
+        "\"accelerometer\" (acceleration along `axis` [m/s²] of one particle, or mass-weighted over a region), \"wall_force\" (the normal force on a wall [N]) or \"stress\" (the virial stress of a box region [Pa])."
+    ),
+    k!(
+        "sensors.particle",
+        "—",
+        "none",
+        "Accelerometer: the particle's id (0-based, in file or list order)."
+    ),
+    k!(
+        "sensors.position",
+        "m",
+        "none",
+        "Accelerometer: the particle nearest to this point, or with `radius` the centre of a region."
+    ),
+    k!(
+        "sensors.radius",
+        "m",
+        "none",
+        "Accelerometer over the particles within this distance of `position` (mass-weighted mean, as a buried sensor of that size)."
+    ),
+    k!(
+        "sensors.axis",
+        "—",
+        "x (accelerometer); the pressure (stress)",
+        "Measured direction (normalised): the acceleration component, or the normal stress σ_aa."
+    ),
+    k!("sensors.wall", "—", "none", "Wall force: the wall's name."),
+    k!("sensors.lo", "m", "none", "Stress: lower corner of the region."),
+    k!("sensors.hi", "m", "none", "Stress: upper corner of the region."),
+    k!(
+        "sensors.thickness",
+        "m",
+        "mean particle thickness",
+        "Stress in 2-D: out-of-plane thickness of the region's volume."
+    ),
+    k!(
+        "sensors.rate",
+        "Hz",
+        "`record.rate`",
+        "Sampling rate; sensors of one rate share one record file."
+    ),
+    k!(
+        "sensors.sensitivity",
+        "V/unit",
+        "none",
+        "Sensitivity: the record then holds volts (value × sensitivity), as a real sensor's output."
+    ),
+    k!(
+        "record.rate",
+        "Hz",
+        "1e6",
+        "Acquisition rate of the sensor records (as a PicoScope)."
+    ),
+    k!(
+        "record.trigger_channel",
+        "—",
+        "the first sensor",
+        "Channel whose change from its initial value triggers the record."
+    ),
+    k!(
+        "record.trigger_level",
+        "sensor unit",
+        "\"auto\"",
+        "Trigger level in the sensor's physical unit (before `sensitivity`); \"auto\" = 1 % of the channel's largest excursion. A record that never triggers starts at t = 0, with a warning."
+    ),
+    k!(
+        "record.slope",
+        "—",
+        "\"rising\"",
+        "\"rising\", \"falling\" or \"either\"."
+    ),
+    k!(
+        "record.pre_samples",
+        "—",
+        "5000",
+        "Samples kept before the trigger."
+    ),
+    k!(
+        "record.post_samples",
+        "—",
+        "20000",
+        "Samples kept from the trigger on (fewer when the run ends first)."
+    ),
+    k!(
+        "record.csv",
+        "—",
+        "true",
+        "Also write the PicoScope-layout CSV beside the `.npz` record."
+    ),
+    k!(
+        "front.wall",
+        "—",
+        "none",
+        "Source of the front: a wall; slabs start at its initial plane and run against its normal."
+    ),
+    k!("front.origin", "m", "none", "Or a point of the source plane."),
+    k!(
+        "front.direction",
+        "—",
+        "none",
+        "Propagation direction (with `origin`)."
+    ),
+    k!(
+        "front.first",
+        "m",
+        "0",
+        "Distance of the first slab from the source."
+    ),
+    k!("front.width", "m", "two mean diameters", "Slab width."),
+    k!("front.slabs", "—", "as many as fit", "Number of slabs."),
+    k!(
+        "front.quantity",
+        "—",
+        "\"speed\"",
+        "\"speed\" (slab mean of |v|) or \"stress\" (slab virial stress along the direction)."
+    ),
+    k!(
+        "front.rate",
+        "Hz",
+        "200 per contact time",
+        "Sampling rate of the slab signals."
+    ),
+    k!(
+        "front.threshold",
+        "—",
+        "0.01",
+        "Arrival: the signal's change exceeds this fraction of the excitation speed (speed) or of the largest slab change (stress)."
+    ),
+    k!(
+        "front.window",
+        "m",
+        "all slabs",
+        "[near, far): distances of the slabs the front speed is fitted over."
     ),
 ];
 

@@ -12,6 +12,7 @@ pub mod overrides;
 pub mod packing;
 pub mod schema;
 pub mod schema_packing;
+pub mod schema_waves;
 pub mod values;
 
 pub use error::ScenarioError;
@@ -213,6 +214,9 @@ fn validate_chain(l: &Loaded) -> Result<(), ScenarioError> {
         (!s.walls.is_empty(), "walls"),
         (s.particles.is_some(), "particles"),
         (s.gravity.is_some(), "gravity"),
+        (!s.sensors.is_empty(), "sensors"),
+        (s.front.is_some(), "front"),
+        (s.record.is_some(), "record"),
     ] {
         if present {
             return Err(l.error_at(

@@ -52,6 +52,15 @@ pub struct Scenario {
     /// `[particles]`: a state file or explicit particles (2-D/3-D)
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub particles: Option<ParticlesSection>,
+    /// `[[sensors]]`: virtual sensors (2-D/3-D)
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sensors: Vec<super::schema_waves::SensorSection>,
+    /// `[record]`: acquisition of the sensor records
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub record: Option<super::schema_waves::RecordSection>,
+    /// `[front]`: wave fronts by slabs (2-D/3-D)
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub front: Option<super::schema_waves::FrontSection>,
 }
 
 named_choice!(
@@ -436,6 +445,9 @@ pub struct OutputSection {
     /// bead indices whose velocity profiles are plotted; "auto" = five across the window
     #[serde(default)]
     pub profiles: AutoOr<Vec<usize>>,
+    /// write the force network (2-D/3-D) at `vtk_frames` frames: CSV per frame and VTK lines
+    #[serde(default)]
+    pub network: bool,
 }
 
 impl Default for OutputSection {
@@ -448,6 +460,7 @@ impl Default for OutputSection {
             csv: AutoOr::Auto,
             plots: true,
             profiles: AutoOr::Auto,
+            network: false,
         }
     }
 }

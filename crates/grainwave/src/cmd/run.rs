@@ -93,7 +93,7 @@ pub fn run(args: Args) -> miette::Result<()> {
 
 /// `grainwave run` for a 2-D/3-D scenario.
 fn run_packing<const D: usize>(args: &Args, loaded: &scenario::Loaded, opts: &Options) -> miette::Result<()> {
-    use grainwave::packing::{self, Observer, outputs::VtkFrames};
+    use grainwave::packing::{self, Observer, outputs::VtkFrames, waves};
     let plan = packing::plan::<D>(loaded, opts)?;
     if args.check_timestep {
         eprintln!("note: --check-timestep compares wave speeds and applies to chains; ignored");
@@ -109,12 +109,19 @@ fn run_packing<const D: usize>(args: &Args, loaded: &scenario::Loaded, opts: &Op
     } else {
         None
     };
+    let sys = packing::build(&plan)?;
+    let sensors = waves::build_sensors(loaded, &sys)?;
+    let slabs = waves::build_front(loaded, &sys, plan.timescales.contact_time())?;
+    let network_every = (plan.steps / s.vtk_frames.max(1) as u64).max(1);
+    let network = s.network.then(|| (out.path().join("network"), network_every));
+    let mut wave_obs = waves::WaveObserver::new(sensors, slabs, network)?;
     let mut observers: Vec<&mut dyn Observer<D>> = Vec::new();
     if let Some(v) = vtk.as_mut() {
         observers.push(v);
     }
+    observers.push(&mut wave_obs);
     let bar = progress_bar(plan.steps, args.quiet);
-    let result = packing::simulate(&plan, &mut observers, &mut |step, _| {
+    let result = packing::simulate_system(&plan, sys, &mut observers, &mut |step, _| {
         bar.set_position(step);
         true
     });
@@ -132,7 +139,26 @@ fn run_packing<const D: usize>(args: &Args, loaded: &scenario::Loaded, opts: &Op
             return Err(e.into());
         }
     };
-    let summary = packing::summary::build(&outcome);
+    let mut summary = packing::summary::build(&outcome);
+    let front = wave_obs
+        .slabs
+        .as_ref()
+        .map(|sl| waves::front_summary(loaded, sl, plan.characteristic_speed_m_s));
+    summary.wave = front.as_ref().map(|f| f.0.clone());
+    if let Some(note) = front.as_ref().and_then(|f| f.0.note.clone()) {
+        summary.warnings.push(note);
+    }
+    match waves::write_outputs(loaded, &wave_obs, front.as_ref(), out.path()) {
+        Ok((records, notes)) => {
+            summary.records = records;
+            summary.warnings.extend(notes);
+        }
+        Err(e) => {
+            let path = out.fail(&format!("writing the sensor records failed: {e}"))?;
+            eprintln!("failure written to {}", path.join("failure.txt").display());
+            return Err(e.into());
+        }
+    }
     if let Err(e) = packing::outputs::write(&outcome, &summary, out.path()) {
         let path = out.fail(&format!("writing the outputs failed: {e}"))?;
         eprintln!("failure written to {}", path.join("failure.txt").display());
@@ -159,6 +185,24 @@ fn run_packing<const D: usize>(args: &Args, loaded: &scenario::Loaded, opts: &Op
                 "  wall {:<12} {:>7}: force {:.4e} N (max {:.4e} N), moved {:.3e} m",
                 w.name, w.kind, w.final_normal_force_n, w.max_normal_force_n, w.displacement_m
             );
+        }
+        if let Some(w) = &summary.wave {
+            match w.speed_m_per_s {
+                Some(v) => println!(
+                    "  front ({}): {v:.5} ± {:.1e} m/s by {} over {:.3e}..{:.3e} m ({} of {} slabs)",
+                    w.quantity,
+                    w.speed_stderr_m_per_s.unwrap_or(0.0),
+                    w.speed_method.unwrap_or(""),
+                    w.window_m[0],
+                    w.window_m[1],
+                    w.slabs_arrived,
+                    w.slabs_in_window
+                ),
+                None => println!("  front: none measured"),
+            }
+        }
+        for r in &summary.records {
+            println!("  record: {r}");
         }
         for w in &summary.warnings {
             println!("  warning: {w}");

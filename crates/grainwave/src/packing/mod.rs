@@ -5,6 +5,7 @@
 
 pub mod outputs;
 pub mod summary;
+pub mod waves;
 
 use crate::RunError;
 use crate::chain::Options;
@@ -118,6 +119,17 @@ pub fn plan<const D: usize>(loaded: &Loaded, opts: &Options) -> Result<Plan<D>, 
     };
     let mut builder = setup.builder;
     builder.dt(dt_s);
+    if waves::measures_waves(loaded) && s.simulation.numerical_damping != 0.0 {
+        return Err(loaded
+            .error_at(
+                "simulation.numerical_damping",
+                "numerical (Cundall) damping absorbs waves: a run that measures a wave ([[sensors]], [front]) refuses it",
+            )
+            .into());
+    }
+    if waves::needs_contacts(loaded) {
+        builder.record_contacts(true);
+    }
     Ok(Plan {
         loaded: loaded.clone(),
         builder,
@@ -179,6 +191,11 @@ pub struct Outcome<const D: usize> {
     pub wall_seconds: f64,
 }
 
+/// Builds the plan's system (before the run, e.g. to place sensors on it).
+pub fn build<const D: usize>(plan: &Plan<D>) -> Result<System<D>, RunError> {
+    Ok(plan.builder.clone().build()?)
+}
+
 /// Runs the plan; `observers` see every step; `progress(step, steps)` may return `false` to
 /// interrupt.
 pub fn simulate<const D: usize>(
@@ -186,7 +203,16 @@ pub fn simulate<const D: usize>(
     observers: &mut [&mut dyn Observer<D>],
     progress: &mut dyn FnMut(u64, u64) -> bool,
 ) -> Result<Outcome<D>, RunError> {
-    let mut sys = plan.builder.clone().build()?;
+    simulate_system(plan, build(plan)?, observers, progress)
+}
+
+/// Runs the plan from an already built system.
+pub fn simulate_system<const D: usize>(
+    plan: &Plan<D>,
+    mut sys: System<D>,
+    observers: &mut [&mut dyn Observer<D>],
+    progress: &mut dyn FnMut(u64, u64) -> bool,
+) -> Result<Outcome<D>, RunError> {
     let mut energy = EnergyMonitor::new(&sys);
     let mut energy_series = EnergySeries::default();
     energy_series.sample(&sys);

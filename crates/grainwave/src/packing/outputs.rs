@@ -29,10 +29,11 @@ impl VtkFrames {
     }
 }
 
+/// Points, velocities, angular velocities (each lifted to 3-D) and species of one frame.
+pub type FrameData = (Vec<[f64; 3]>, Vec<[f64; 3]>, Vec<[f64; 3]>, Vec<i64>);
+
 /// The points and per-particle data of one frame.
-pub fn frame_data<const D: usize>(
-    sys: &System<D>,
-) -> (Vec<[f64; 3]>, Vec<[f64; 3]>, Vec<[f64; 3]>, Vec<i64>) {
+pub fn frame_data<const D: usize>(sys: &System<D>) -> FrameData {
     let p = &sys.particles;
     let n = p.len();
     let lift = |a: &[Vec<f64>; D], i: usize| -> [f64; 3] {

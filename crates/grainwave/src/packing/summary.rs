@@ -79,6 +79,12 @@ pub struct PackingSummary {
     pub energy: EnergySummary,
     /// walls
     pub walls: Vec<WallSummary>,
+    /// the wave front measured by slabs (`[front]`), with the chains' key names
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wave: Option<super::waves::FrontSummary>,
+    /// sensor record files written (relative to the run folder)
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub records: Vec<String>,
     /// warnings
     pub warnings: Vec<String>,
     /// where the result came from
@@ -169,6 +175,8 @@ pub fn build<const D: usize>(o: &Outcome<D>) -> PackingSummary {
             max_relative_drift: o.energy.max_relative_drift(sys),
         },
         walls,
+        wave: None,
+        records: Vec::new(),
         warnings: plan.warnings.clone(),
         provenance: prov,
     }
