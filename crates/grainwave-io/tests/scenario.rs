@@ -256,6 +256,7 @@ kind = "free"
 mass = 0.0292
 force = [0.0, -0.1]
 drop_height = 0.01
+drop_mass = 0.044
 
 [[walls]]
 name = "servo"
@@ -407,6 +408,7 @@ slabs = 10
 quantity = "stress"
 rate = 1e6
 threshold = 0.05
+method = "arrival"
 window = [0.0, 0.05]
 "#
     )

@@ -1,9 +1,9 @@
 //! Sweeps: a grid of scenario variants (`--set KEY=V1,V2,...`, several keys form a
 //! Cartesian grid), run in parallel over cores. A failed variant is a row with its error.
 use crate::RunError;
-use crate::chain::{self, Options, summary::Summary};
+use crate::chain::{self, Options};
 use grainwave_dem::measure::fit;
-use grainwave_io::plot::{Figure, Marker};
+use grainwave_io::plot::{Color, Figure, Marker};
 use grainwave_io::{atomic, scenario};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -115,16 +115,84 @@ pub struct Row {
     pub status: &'static str,
     /// the error, if it failed
     pub error: Option<String>,
-    /// the summary, if it ran
+    /// the summary (as in its `summary.json`), if it ran
     #[serde(skip)]
-    pub summary: Option<Summary>,
+    pub summary: Option<serde_json::Value>,
     /// arrival time of each bead [s], if it ran
     #[serde(skip)]
     pub arrivals: Vec<Option<f64>>,
 }
 
+impl Row {
+    /// The number at a dotted summary path (`wave.speed_m_per_s`), if the variant ran and
+    /// has it.
+    pub fn number(&self, path: &str) -> Option<f64> {
+        self.value(path)?.as_f64()
+    }
+
+    /// The text at a dotted summary path.
+    pub fn text(&self, path: &str) -> Option<String> {
+        self.value(path)?.as_str().map(str::to_string)
+    }
+
+    fn value(&self, path: &str) -> Option<&serde_json::Value> {
+        path.split('.').try_fold(self.summary.as_ref()?, |v, k| v.get(k))
+    }
+}
+
+/// Runs one variant; writes its folder into `dir` when given; returns its summary and, for
+/// a chain, each bead's arrival time.
+fn run_variant(
+    loaded: &scenario::Loaded,
+    opts: &Options,
+    dir: Option<&Path>,
+) -> Result<(serde_json::Value, Vec<Option<f64>>), RunError> {
+    let json = |s: &dyn erased::Json| s.to_value();
+    if let Some(d) = dir {
+        std::fs::create_dir_all(d).map_err(|e| grainwave_io::IoError::write(d, e))?;
+    }
+    match loaded.scenario.simulation.dimension {
+        2 => {
+            let plan = crate::packing::plan::<2>(loaded, opts)?;
+            let (_, summary) = crate::packing::experiment::run(loaded, &plan, dir, &mut |_, _| true)?;
+            Ok((json(&summary), Vec::new()))
+        }
+        3 => {
+            let plan = crate::packing::plan::<3>(loaded, opts)?;
+            let (_, summary) = crate::packing::experiment::run(loaded, &plan, dir, &mut |_, _| true)?;
+            Ok((json(&summary), Vec::new()))
+        }
+        _ => {
+            let plan = chain::plan(loaded, opts)?;
+            let outcome = chain::simulate(&plan, &mut |_, _| true)?;
+            let summary = chain::summary::build(&outcome);
+            if let Some(d) = dir {
+                grainwave_io::json::write_pretty(&d.join("summary.json"), &summary)?;
+                atomic::write(
+                    &d.join("scenario.resolved.toml"),
+                    chain::outputs::resolved_scenario(&outcome).as_bytes(),
+                )?;
+            }
+            Ok((json(&summary), outcome.arrivals.arrival_s.clone()))
+        }
+    }
+}
+
+mod erased {
+    /// A serialisable summary turned into JSON.
+    pub trait Json {
+        fn to_value(&self) -> serde_json::Value;
+    }
+    impl<T: serde::Serialize> Json for T {
+        fn to_value(&self) -> serde_json::Value {
+            serde_json::to_value(self).unwrap_or(serde_json::Value::Null)
+        }
+    }
+}
+
 /// Runs every variant of `scenario_path` with `base_sets` plus the grid; variant folders
-/// (summary, resolved scenario, arrivals, contacts) go under `runs_dir` when given.
+/// go under `runs_dir` when given (chains: summary and resolved scenario; packings: every
+/// output of `grainwave run`, sensor records included).
 pub fn run(
     scenario_path: &Path,
     base_sets: &[String],
@@ -139,22 +207,12 @@ pub fn run(
         .enumerate()
         .map(|(index, sets)| {
             let all: Vec<String> = base_sets.iter().cloned().chain(sets.iter().cloned()).collect();
-            let result = (|| -> Result<(Summary, Vec<Option<f64>>), RunError> {
-                let loaded = scenario::load(scenario_path, &all)?;
-                let plan = chain::plan(&loaded, opts)?;
-                let outcome = chain::simulate(&plan, &mut |_, _| true)?;
-                let summary = chain::summary::build(&outcome);
-                if let Some(dir) = runs_dir {
-                    let d = dir.join(format!("{index:04}"));
-                    std::fs::create_dir_all(&d).map_err(|e| grainwave_io::IoError::write(&d, e))?;
-                    grainwave_io::json::write_pretty(&d.join("summary.json"), &summary)?;
-                    atomic::write(
-                        &d.join("scenario.resolved.toml"),
-                        chain::outputs::resolved_scenario(&outcome).as_bytes(),
-                    )?;
-                }
-                Ok((summary, outcome.arrivals.arrival_s.clone()))
-            })();
+            let result = scenario::load(scenario_path, &all)
+                .map_err(RunError::from)
+                .and_then(|loaded| {
+                    let d = runs_dir.map(|dir| dir.join(format!("{index:04}")));
+                    run_variant(&loaded, opts, d.as_deref())
+                });
             done();
             match result {
                 Ok((s, arrivals)) => Row {
@@ -193,6 +251,38 @@ pub enum Scale {
     Linear,
 }
 
+/// How `sweep_speed` is drawn.
+#[derive(Debug, Clone)]
+pub struct SpeedPlot {
+    /// log–log with a fitted power law, or linear
+    pub scale: Scale,
+    /// a numeric summary key (`excitation_speed_m_per_s`) for the x axis instead of the
+    /// first swept key
+    pub against: Option<String>,
+    /// power-law exponents drawn as reference lines through the data (log scale)
+    pub reference_slopes: Vec<f64>,
+}
+
+/// The unit of a summary key from its suffix (`m_per_s` → m/s).
+fn summary_unit(suffix: &str) -> Option<&'static str> {
+    Some(match suffix {
+        "s" => "m/s",
+        "n" => "N",
+        "m" => "m",
+        "j" => "J",
+        "pa" => "Pa",
+        _ => return None,
+    })
+}
+
+/// `0.2` → "1/5", otherwise the decimal.
+fn slope_label(e: f64) -> String {
+    (1..=12)
+        .find(|&q| (e * q as f64 - (e * q as f64).round()).abs() < 1e-9 && (e * q as f64).round() != 0.0)
+        .map(|q| format!("{}/{q}", (e * q as f64).round()))
+        .unwrap_or_else(|| format!("{e}"))
+}
+
 /// The fitted power law of speed against the first swept key.
 #[derive(Debug, Clone, Serialize)]
 pub struct PowerLaw {
@@ -217,27 +307,31 @@ fn csv_cell(s: &str) -> String {
 }
 
 /// Writes `sweep.csv`, `summary.json` and the speed plot into `dir`.
-pub fn write(rows: &[Row], axes: &[Axis], scale: Scale, dir: &Path) -> Result<Vec<PathBuf>, RunError> {
+pub fn write(rows: &[Row], axes: &[Axis], plot: &SpeedPlot, dir: &Path) -> Result<Vec<PathBuf>, RunError> {
+    let scale = plot.scale;
     use chain::outputs::num;
-    type Column = (&'static str, fn(&Summary) -> Option<f64>);
-    let cols: [Column; 12] = [
-        ("wave.speed_m_per_s", |s| s.wave.speed_m_per_s),
-        ("wave.speed_stderr_m_per_s", |s| s.wave.speed_stderr_m_per_s),
-        ("wave.arrival_speed_m_per_s", |s| s.wave.arrival_speed_m_per_s),
-        ("wave.peak_velocity_m_per_s", |s| s.wave.peak_velocity_m_per_s),
-        ("wave.peak_force_n", |s| s.wave.peak_force_n),
-        ("wave.theory_speed_m_per_s", |s| s.wave.theory_speed_m_per_s),
-        ("wave.relative_difference", |s| s.wave.relative_difference),
-        ("energy.max_relative_drift", |s| Some(s.energy.max_relative_drift)),
-        ("energy.dissipated_j", |s| Some(s.energy.dissipated_j)),
-        ("contacts.first_duration_s", |s| s.contacts.first_duration_s),
-        ("theory.contact_time_s", |s| s.theory.contact_time_s),
-        ("timestep_s", |s| Some(s.timestep_s)),
+    // chains and packings share these keys; a key a summary lacks stays empty
+    let cols: [&str; 15] = [
+        "wave.speed_m_per_s",
+        "wave.speed_stderr_m_per_s",
+        "wave.arrival_speed_m_per_s",
+        "wave.peak_velocity_m_per_s",
+        "wave.peak_force_n",
+        "wave.peak_amplitude",
+        "wave.decay_length_m",
+        "wave.theory_speed_m_per_s",
+        "wave.relative_difference",
+        "excitation_speed_m_per_s",
+        "energy.max_relative_drift",
+        "energy.dissipated_j",
+        "contacts.first_duration_s",
+        "theory.contact_time_s",
+        "timestep_s",
     ];
     let mut header: Vec<String> = vec!["index".into()];
     header.extend(axes.iter().map(|a| a.key.clone()));
     header.extend(["status".into(), "error".into(), "wave.theory".into()]);
-    header.extend(cols.iter().map(|c| c.0.to_string()));
+    header.extend(cols.iter().map(|c| c.to_string()));
     let mut text = header.join(",") + "\n";
     for r in rows {
         let mut cells = vec![r.index.to_string()];
@@ -251,14 +345,9 @@ pub fn write(rows: &[Row], axes: &[Axis], scale: Scale, dir: &Path) -> Result<Ve
         }
         cells.push(r.status.into());
         cells.push(csv_cell(r.error.as_deref().unwrap_or("")));
-        cells.push(
-            r.summary
-                .as_ref()
-                .and_then(|s| s.wave.theory.clone())
-                .unwrap_or_default(),
-        );
-        for (_, f) in &cols {
-            cells.push(r.summary.as_ref().and_then(f).map(num).unwrap_or_default());
+        cells.push(r.text("wave.theory").unwrap_or_default());
+        for c in &cols {
+            cells.push(r.number(c).map(num).unwrap_or_default());
         }
         text.push_str(&cells.join(","));
         text.push('\n');
@@ -279,16 +368,24 @@ pub fn write(rows: &[Row], axes: &[Axis], scale: Scale, dir: &Path) -> Result<Ve
         };
         let mut fig = Figure::new();
         let ax = fig.axes();
-        let unit = grainwave_io::scenario::keys::KEYS
-            .iter()
-            .find(|k| k.key == first.key)
-            .map_or("—", |k| k.unit);
-        let xlabel = if unit == "—" {
-            first.key.clone()
-        } else {
-            format!("{} [{unit}]", first.key)
+        let x_key = plot.against.clone().unwrap_or_else(|| first.key.clone());
+        let x_of = |r: &Row| match &plot.against {
+            Some(path) => r.number(path),
+            None => axis_value(r, &first.key),
         };
-        ax.title(format!("Wave speed against {}", first.key))
+        let unit = match &plot.against {
+            Some(path) => path.rsplit('_').next().and_then(summary_unit).unwrap_or("—"),
+            None => grainwave_io::scenario::keys::KEYS
+                .iter()
+                .find(|k| k.key == first.key)
+                .map_or("—", |k| k.unit),
+        };
+        let xlabel = if unit == "—" {
+            x_key.clone()
+        } else {
+            format!("{x_key} [{unit}]")
+        };
+        ax.title(format!("Wave speed against {x_key}"))
             .x_label(xlabel)
             .y_label("wave speed [m/s]");
         if scale == Scale::Log {
@@ -302,11 +399,10 @@ pub fn write(rows: &[Row], axes: &[Axis], scale: Scale, dir: &Path) -> Result<Ve
             let pts: Vec<(f64, f64, Option<f64>)> = sel
                 .iter()
                 .filter_map(|r| {
-                    let s = r.summary.as_ref()?;
                     Some((
-                        axis_value(r, &first.key)?,
-                        s.wave.speed_m_per_s?,
-                        s.wave.theory_speed_m_per_s,
+                        x_of(r)?,
+                        r.number("wave.speed_m_per_s")?,
+                        r.number("wave.theory_speed_m_per_s"),
                     ))
                 })
                 .collect();
@@ -319,7 +415,7 @@ pub fn write(rows: &[Row], axes: &[Axis], scale: Scale, dir: &Path) -> Result<Ve
             // each theory as its own dashed line, broken where it does not apply
             let mut names: Vec<String> = Vec::new();
             for r in &sel {
-                if let Some(n) = r.summary.as_ref().and_then(|s| s.wave.theory.clone())
+                if let Some(n) = r.text("wave.theory")
                     && !names.contains(&n)
                 {
                     names.push(n);
@@ -329,12 +425,11 @@ pub fn write(rows: &[Row], axes: &[Axis], scale: Scale, dir: &Path) -> Result<Ve
                 let mut pts_t: Vec<(f64, f64)> = sel
                     .iter()
                     .filter_map(|r| {
-                        let s = r.summary.as_ref()?;
-                        let x = axis_value(r, &first.key)?;
+                        let x = x_of(r)?;
                         Some((
                             x,
-                            if s.wave.theory.as_deref() == Some(&name) {
-                                s.wave.theory_speed_m_per_s?
+                            if r.text("wave.theory").as_deref() == Some(&name) {
+                                r.number("wave.theory_speed_m_per_s")?
                             } else {
                                 f64::NAN
                             },
@@ -360,8 +455,22 @@ pub fn write(rows: &[Row], axes: &[Axis], scale: Scale, dir: &Path) -> Result<Ve
                 );
                 ax.curve(move |v| a * v.powf(b), x0, x1)
                     .label(format!("fit: exponent {b:.4} ± {:.4}", f.slope_stderr));
+                // reference slopes through the fit's geometric centre
+                let (lx, ly) = (
+                    x.iter().map(|v| v.ln()).sum::<f64>() / x.len() as f64,
+                    y.iter().map(|v| v.ln()).sum::<f64>() / y.len() as f64,
+                );
+                if gi == 0 {
+                    for (k, &e) in plot.reference_slopes.iter().enumerate() {
+                        let c = ly - e * lx;
+                        ax.curve(move |v| (c + e * v.ln()).exp(), x0, x1)
+                            .label(format!("reference slope {}", slope_label(e)))
+                            .dashed()
+                            .color(Color::cycle(k + 3));
+                    }
+                }
                 fits.push(PowerLaw {
-                    key: first.key.clone(),
+                    key: x_key.clone(),
                     exponent: b,
                     exponent_stderr: f.slope_stderr,
                     prefactor: a,

@@ -441,6 +441,12 @@ pub const KEYS: &[KeyDoc] = &[
         "A free wall starts moving in at √(2gh), as if dropped from height h (needs gravity)."
     ),
     k!(
+        "walls.drop_mass",
+        "kg",
+        "none",
+        "With `drop_height`: a weight of this mass falls from that height onto the free wall (of `mass`) and stays on it; the two start at m_d√(2gh)/(m + m_d) (perfectly plastic impact)."
+    ),
+    k!(
         "walls.target_force",
         "N",
         "required (servo)",
@@ -651,6 +657,12 @@ pub const KEYS: &[KeyDoc] = &[
         "—",
         "0.01",
         "Arrival: the signal's change exceeds this fraction of the excitation speed (speed) or of the largest slab change (stress)."
+    ),
+    k!(
+        "front.method",
+        "—",
+        "\"auto\"",
+        "Times the front speed is fitted to: \"peak\" (each slab's first peak), \"arrival\" (threshold crossing) or \"auto\" (peaks when they line up with distance, else arrivals). A fit counts when its slope is positive, known to 20 % and r² > 0.8; otherwise the summary says there is no clear front."
     ),
     k!(
         "front.window",

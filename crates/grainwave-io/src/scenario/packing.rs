@@ -331,7 +331,23 @@ pub fn to_packing<const D: usize>(l: &Loaded, base_dir: &Path) -> Result<Packing
                 }
             }
             WallKind::Free => {
-                let mass_kg = need(w.mass, "mass", "kg")?;
+                let own_mass_kg = need(w.mass, "mass", "kg")?;
+                let drop_mass_kg = match (w.drop_mass, w.drop_height) {
+                    (Some(m), Some(_)) if m.is_finite() && m > 0.0 => m,
+                    (Some(m), Some(_)) => {
+                        return Err(
+                            l.error_at(&format!("{key}.drop_mass"), format!("{m} kg; it must be > 0"))
+                        );
+                    }
+                    (Some(_), None) => {
+                        return Err(l.error_at(
+                            &format!("{key}.drop_mass"),
+                            "a dropped weight needs `drop_height`, the height it falls from",
+                        ));
+                    }
+                    (None, _) => 0.0,
+                };
+                let mass_kg = own_mass_kg + drop_mass_kg;
                 let external_force_n = match &w.force {
                     Some(f) => vec_d::<D>(l, &format!("{key}.force"), f)?,
                     None => [0.0; D],
@@ -355,7 +371,13 @@ pub fn to_packing<const D: usize>(l: &Loaded, base_dir: &Path) -> Result<Packing
                                 l.error_at(&format!("{key}.drop_height"), "a drop height needs gravity")
                             );
                         }
-                        -(2.0 * g_max * h).sqrt()
+                        let impact = (2.0 * g_max * h).sqrt();
+                        if drop_mass_kg > 0.0 {
+                            // the weight sticks to the wall: m_d v = (m_w + m_d) v'
+                            -impact * drop_mass_kg / mass_kg
+                        } else {
+                            -impact
+                        }
                     }
                     (None, None) => 0.0,
                 };

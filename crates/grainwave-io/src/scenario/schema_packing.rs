@@ -104,6 +104,10 @@ pub struct WallSection {
     /// kind = "free": starts moving in at √(2gh), as if dropped from this height [m]
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub drop_height: Option<f64>,
+    /// kind = "free": with `drop_height`, a weight of this mass [kg] falls from that height
+    /// onto the wall and stays on it (perfectly plastic impact, momentum conserved)
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub drop_mass: Option<f64>,
     /// servo: target normal force [N]
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub target_force: Option<f64>,

@@ -114,6 +114,11 @@ named_choice!(
     FrontQuantity { Speed => "speed", Stress => "stress" }
 );
 
+named_choice!(
+    /// `front.method`
+    FrontMethod { Auto => "auto", Peak => "peak", Arrival => "arrival" }
+);
+
 /// `[front]`: slabs at increasing distance from a source plane.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -146,6 +151,10 @@ pub struct FrontSection {
     /// largest slab change (stress)
     #[serde(default = "thr")]
     pub threshold: f64,
+    /// the times the speed is fitted to: "peak" (first peaks), "arrival" (threshold
+    /// crossings) or "auto" (peaks when they line up, else arrivals)
+    #[serde(default = "auto_method")]
+    pub method: FrontMethod,
     /// [near, far) distances [m] of the slabs the speed is fitted over (default: all)
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub window: Option<[f64; 2]>,
@@ -153,6 +162,9 @@ pub struct FrontSection {
 
 fn speed() -> FrontQuantity {
     FrontQuantity::Speed
+}
+fn auto_method() -> FrontMethod {
+    FrontMethod::Auto
 }
 fn thr() -> f64 {
     0.01

@@ -93,41 +93,21 @@ pub fn run(args: Args) -> miette::Result<()> {
 
 /// `grainwave run` for a 2-D/3-D scenario.
 fn run_packing<const D: usize>(args: &Args, loaded: &scenario::Loaded, opts: &Options) -> miette::Result<()> {
-    use grainwave::packing::{self, Observer, outputs::VtkFrames, waves};
+    use grainwave::packing;
     let plan = packing::plan::<D>(loaded, opts)?;
     if args.check_timestep {
         eprintln!("note: --check-timestep compares wave speeds and applies to chains; ignored");
     }
     let target = args.out.clone().unwrap_or_else(|| default_out(&args.scenario));
     let out = OutDir::create(&target, args.overwrite)?;
-    let s = &loaded.scenario.output;
-    let mut vtk = if s.vtk {
-        Some(VtkFrames::new(
-            out.path(),
-            (plan.steps / s.vtk_frames.max(1) as u64).max(1),
-        )?)
-    } else {
-        None
-    };
-    let sys = packing::build(&plan)?;
-    let sensors = waves::build_sensors(loaded, &sys)?;
-    let slabs = waves::build_front(loaded, &sys, plan.timescales.contact_time())?;
-    let network_every = (plan.steps / s.vtk_frames.max(1) as u64).max(1);
-    let network = s.network.then(|| (out.path().join("network"), network_every));
-    let mut wave_obs = waves::WaveObserver::new(sensors, slabs, network)?;
-    let mut observers: Vec<&mut dyn Observer<D>> = Vec::new();
-    if let Some(v) = vtk.as_mut() {
-        observers.push(v);
-    }
-    observers.push(&mut wave_obs);
     let bar = progress_bar(plan.steps, args.quiet);
-    let result = packing::simulate_system(&plan, sys, &mut observers, &mut |step, _| {
+    let result = packing::experiment::run(loaded, &plan, Some(out.path()), &mut |step, _| {
         bar.set_position(step);
         true
     });
     bar.finish_and_clear();
-    let outcome = match result {
-        Ok(o) => o,
+    let summary = match result {
+        Ok((_, summary)) => summary,
         Err(e) => {
             use miette::Diagnostic;
             let help = e.help().map(|h| format!("\nhelp: {h}")).unwrap_or_default();
@@ -139,31 +119,6 @@ fn run_packing<const D: usize>(args: &Args, loaded: &scenario::Loaded, opts: &Op
             return Err(e.into());
         }
     };
-    let mut summary = packing::summary::build(&outcome);
-    let front = wave_obs
-        .slabs
-        .as_ref()
-        .map(|sl| waves::front_summary(loaded, sl, plan.characteristic_speed_m_s));
-    summary.wave = front.as_ref().map(|f| f.0.clone());
-    if let Some(note) = front.as_ref().and_then(|f| f.0.note.clone()) {
-        summary.warnings.push(note);
-    }
-    match waves::write_outputs(loaded, &wave_obs, front.as_ref(), out.path()) {
-        Ok((records, notes)) => {
-            summary.records = records;
-            summary.warnings.extend(notes);
-        }
-        Err(e) => {
-            let path = out.fail(&format!("writing the sensor records failed: {e}"))?;
-            eprintln!("failure written to {}", path.join("failure.txt").display());
-            return Err(e.into());
-        }
-    }
-    if let Err(e) = packing::outputs::write(&outcome, &summary, out.path()) {
-        let path = out.fail(&format!("writing the outputs failed: {e}"))?;
-        eprintln!("failure written to {}", path.join("failure.txt").display());
-        return Err(e.into());
-    }
     let path = out.commit()?;
     if !args.quiet {
         println!("grainwave run: {}", summary.description);

@@ -23,6 +23,13 @@ pub struct Args {
     /// plot scale: log (log–log with a power-law fit) or linear
     #[arg(long, default_value = "log", value_parser = ["log", "linear"])]
     pub scale: String,
+    /// x axis of the speed plot and fit: a numeric summary key instead of the first swept
+    /// key (e.g. excitation_speed_m_per_s, the impact speed √(2gh) of a dropped weight)
+    #[arg(long, value_name = "SUMMARY_KEY")]
+    pub against: Option<String>,
+    /// power-law exponents drawn as reference lines (log scale), e.g. 0.2,0.1667
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    pub reference_slopes: Vec<f64>,
     /// threads (default: all cores)
     #[arg(long)]
     pub threads: Option<usize>,
@@ -94,12 +101,16 @@ pub fn run(args: Args) -> miette::Result<()> {
         )
     });
     bar.finish_and_clear();
-    let scale = if args.scale == "linear" {
-        Scale::Linear
-    } else {
-        Scale::Log
+    let plot = sweep::SpeedPlot {
+        scale: if args.scale == "linear" {
+            Scale::Linear
+        } else {
+            Scale::Log
+        },
+        against: args.against.clone(),
+        reference_slopes: args.reference_slopes.clone(),
     };
-    if let Err(e) = sweep::write(&rows, &axes, scale, out.path()) {
+    if let Err(e) = sweep::write(&rows, &axes, &plot, out.path()) {
         out.fail(&format!("writing the sweep failed: {e}"))?;
         return Err(e.into());
     }
@@ -111,7 +122,7 @@ pub fn run(args: Args) -> miette::Result<()> {
             args.scenario.display()
         );
         for r in &rows {
-            let v = r.summary.as_ref().and_then(|s| s.wave.speed_m_per_s);
+            let v = r.number("wave.speed_m_per_s");
             match (&r.error, v) {
                 (Some(e), _) => println!(
                     "  {:>4}  {:<40}  FAILED: {}",

@@ -3,6 +3,7 @@
 //! every step to [`Observer`]s (VTK frames, sensors, fronts); [`summary::build`] and
 //! [`outputs::write`] report it.
 
+pub mod experiment;
 pub mod outputs;
 pub mod summary;
 pub mod waves;
@@ -46,6 +47,9 @@ pub struct Plan<const D: usize> {
     pub timescales: ContactTimescales,
     /// the speed open contacts are timed at [m/s]
     pub characteristic_speed_m_s: f64,
+    /// the fastest speed the excitation gives (piston, shaker, struck or dropped body,
+    /// initial velocities) [m/s]
+    pub excitation_speed_m_s: f64,
     /// where the particles came from
     pub source: String,
     /// warnings for the console and the summary
@@ -141,6 +145,7 @@ pub fn plan<const D: usize>(loaded: &Loaded, opts: &Options) -> Result<Plan<D>, 
         sample_every,
         timescales,
         characteristic_speed_m_s: v_char,
+        excitation_speed_m_s: setup.characteristic_speed_m_s,
         source: setup.source,
         warnings,
     })

@@ -49,6 +49,9 @@ pub struct PackingSummary {
     pub contact_time_s: Option<f64>,
     /// the characteristic speed [m/s]
     pub characteristic_speed_m_per_s: f64,
+    /// the fastest speed the excitation gives: piston, shaker, struck or dropped body (the
+    /// impact speed √(2gh) of a drop), initial velocities [m/s]
+    pub excitation_speed_m_per_s: f64,
     /// simulated time [s]
     pub duration_s: f64,
     /// wall-clock time of the integration [s]
@@ -150,6 +153,7 @@ pub fn build<const D: usize>(o: &Outcome<D>) -> PackingSummary {
         timestep_auto: plan.dt_auto,
         contact_time_s: plan.timescales.contact_time(),
         characteristic_speed_m_per_s: plan.characteristic_speed_m_s,
+        excitation_speed_m_per_s: plan.excitation_speed_m_s,
         duration_s: sys.time,
         wall_seconds: o.wall_seconds,
         particle_steps_per_second: if o.wall_seconds > 0.0 {

@@ -287,8 +287,7 @@ impl<const D: usize> WaveObserver<D> {
         slabs: Option<Slabs<D>>,
         network: Option<(PathBuf, u64)>,
     ) -> Result<Self, RunError> {
-        let need_contacts = network.is_some()
-            || sensors.iter().any(|(s, _)| s.kind.needs_contacts())
+        let need_contacts = sensors.iter().any(|(s, _)| s.kind.needs_contacts())
             || slabs
                 .as_ref()
                 .is_some_and(|s| s.spec.quantity == SlabQuantity::Stress);
@@ -343,14 +342,18 @@ pub fn write_network_frame<const D: usize>(
         }
         Ok(())
     })?;
+    // the format indexes rows of the particle file, not ids
+    let slot_of: std::collections::HashMap<u32, usize> =
+        p.id.iter().enumerate().map(|(s, &i)| (i, s)).collect();
+    let row = |id: i64| -> i64 { if id >= 0 { slot_of[&(id as u32)] as i64 } else { id } };
     atomic::write_with(&dir.join(format!("contacts_{frame:05}.csv")), |w| {
         writeln!(w, "i,j,px,py,pz,nx,ny,nz,fn,ftx,fty,ftz,bx,by,bz,ri,rj,li,lj")?;
         for c in cs {
             writeln!(
                 w,
                 "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-                c.i,
-                c.j,
+                slot_of[&c.i],
+                row(c.j as i64),
                 num(c.point[0]),
                 num(c.point[1]),
                 num(c.point[2]),
@@ -376,8 +379,6 @@ pub fn write_network_frame<const D: usize>(
     let pts: Vec<[f64; 3]> = (0..p.len())
         .map(|i| std::array::from_fn(|c| g(&p.pos, i, c)))
         .collect();
-    let slot_of: std::collections::HashMap<u32, usize> =
-        p.id.iter().enumerate().map(|(s, &i)| (i, s)).collect();
     let pairs: Vec<&Contact> = cs.iter().filter(|c| c.j >= 0).collect();
     let lines: Vec<[usize; 2]> = pairs
         .iter()
@@ -402,7 +403,11 @@ pub fn write_network_frame<const D: usize>(
 
 impl<const D: usize> Observer<D> for WaveObserver<D> {
     fn observe(&mut self, sys: &System<D>) -> Result<(), RunError> {
-        let cs = self.need_contacts.then(|| contacts(sys));
+        let network_due = self
+            .network
+            .as_ref()
+            .is_some_and(|n| sys.step_count.is_multiple_of(n.every));
+        let cs = (self.need_contacts || network_due).then(|| contacts(sys));
         for (s, _) in &mut self.sensors {
             s.observe(sys, cs.as_deref());
         }
@@ -502,19 +507,28 @@ pub fn front_summary<const D: usize>(
     let need = (inw.len() / 2).max(3);
     let peak_fit = (tp.len() >= need).then(|| fit::line(&tp, &dp)).flatten();
     let arr_fit = (ta.len() >= need).then(|| fit::line(&ta, &da)).flatten();
-    let (speed, stderr, method, note) = match (peak_fit, arr_fit) {
+    let (peak_fit_used, arr_fit_used) = match f.method {
+        FrontMethod::Auto => (peak_fit, arr_fit),
+        FrontMethod::Peak => (peak_fit, None),
+        FrontMethod::Arrival => (None, arr_fit),
+    };
+    // a front is a straight line in the (t, d) plane: a positive slope known to 20 %
+    let clean = |f: &fit::LineFit| f.slope > 0.0 && f.slope_stderr < 0.2 * f.slope && f.r2 > 0.8;
+    let (speed, stderr, method, note) = match (peak_fit_used, arr_fit_used) {
         _ if excitation_speed == 0.0 && slabs.spec.quantity == SlabQuantity::Speed => (
             None,
             None,
             None,
             Some("no excitation speed to set the arrival threshold from".to_string()),
         ),
-        (Some(p), _) if p.slope > 0.0 => (Some(p.slope), Some(p.slope_stderr), Some("peak"), None),
-        (_, Some(q)) if q.slope > 0.0 => (
+        (Some(p), _) if clean(&p) => (Some(p.slope), Some(p.slope_stderr), Some("peak"), None),
+        (_, Some(q)) if clean(&q) => (
             Some(q.slope),
             Some(q.slope_stderr),
             Some("arrival"),
-            Some("the front has no clear peaks: speed from threshold arrivals".to_string()),
+            (f.method == FrontMethod::Auto).then(|| {
+                "the front has no clear peaks (their times do not line up with distance): speed from threshold arrivals".to_string()
+            }),
         ),
         _ => (
             None,
