@@ -40,7 +40,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut frames = Vec::new();
     for k in 0..n_frames {
         let t = k as f64 * dt;
-        let front = -width + speed * t;
+        let front = -3.0 * width + speed * t;
         let force = |x: f64, nx: f64| {
             f_static + amp * (-((x - front) / width).powi(2)).exp() * (0.4 + 0.6 * nx.abs())
         };

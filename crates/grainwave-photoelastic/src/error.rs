@@ -100,6 +100,10 @@ pub enum PhotoelasticError {
     #[error(transparent)]
     #[diagnostic(transparent)]
     Io(#[from] grainwave_io::IoError),
+    /// Writing a movie (CINE) failed.
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Video(#[from] grainwave_video::VideoError),
 }
 
 impl PhotoelasticError {

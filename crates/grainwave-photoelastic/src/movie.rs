@@ -1,8 +1,8 @@
 //! Rendering a force-network folder frame by frame as a polariscope movie.
 //!
 //! The camera (pixel grid) is fixed for the whole movie. Frames go to a [`FrameSink`]: a PNG
-//! sequence ([`PngSequence`]) or a Phantom CINE file ([`cine_sink`], 8-bit, via
-//! `grainwave-video`).
+//! sequence ([`PngSequence`]) or a Phantom CINE file ([`cine_sink`], 8-bit, written by
+//! `grainwave-video`'s CINE writer, readable by `grainwave video` and Phantom's PCC).
 
 use crate::error::{PhotoelasticError, Result};
 use crate::image::{Image, PixelGrid};
@@ -10,6 +10,7 @@ use crate::network::Network;
 use crate::optics::Optics;
 use crate::render::RenderOptions;
 use crate::scene::{SceneStats, render_frame};
+use grainwave_video::cine::{CineWriter, CineWriterOptions};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -74,27 +75,87 @@ impl FrameSink for PngSequence {
     }
 }
 
-/// The CINE output (8-bit gray, `grainwave-video`'s writer) at `path`, frame rate
-/// `frame_rate_hz`, frames of `grid`'s size, `full_scale` mapping to 255.
-///
-/// This is the one place CINE output is created. The `grainwave-video` CINE writer has not
-/// landed on main yet, so this returns an error saying so; the PNG sequence works.
+/// A Phantom CINE file, 8-bit monochrome, written with `grainwave-video`'s [`CineWriter`].
+/// Colour images are stored as their channel mean.
+pub struct CineSink {
+    writer: Option<CineWriter>,
+    path: PathBuf,
+    full_scale: f64,
+}
+
+impl std::fmt::Debug for CineSink {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("CineSink").field("path", &self.path).finish()
+    }
+}
+
+/// The CINE output at `path`: frames of `grid`'s size, 8-bit, `full_scale` mapping to 255,
+/// saved at `frame_rate_hz`; `trigger_frame` is the frame index at time 0 (may lie outside
+/// the movie); `frame_count`, when known, lets the writer stream frames straight into place.
+/// The object-plane pixel size is stored as the pixel pitch (a camera at magnification 1) and
+/// in the description. This is the one place CINE output is created.
 pub fn cine_sink(
     path: &Path,
     grid: &PixelGrid,
     frame_rate_hz: f64,
+    trigger_frame: i64,
     full_scale: f64,
+    frame_count: Option<usize>,
 ) -> Result<Box<dyn FrameSink>> {
-    let _ = (grid, frame_rate_hz, full_scale);
-    Err(PhotoelasticError::arg(
-        "format",
-        "cine",
-        format!(
-            "CINE output ({}) needs the grainwave-video CINE writer, which is not part of this build yet",
-            path.display()
+    crate::error::positive("frame rate", frame_rate_hz)?;
+    crate::error::positive("full scale", full_scale)?;
+    let opts = CineWriterOptions {
+        pixel_pitch_m: Some(grid.pixel_m),
+        description: format!(
+            "grainwave photoelastic render: polariscope images of a simulation; object-plane pixel size {:e} m, view x = {:e} m, y_top = {:e} m",
+            grid.pixel_m, grid.x_left_m, grid.y_top_m
         ),
-        "use --format png (a PNG sequence) for now",
-    ))
+        frame_count,
+        ..CineWriterOptions::default()
+    };
+    let writer = CineWriter::create_with(
+        path,
+        grid.width,
+        grid.height,
+        8,
+        frame_rate_hz,
+        trigger_frame,
+        opts,
+    )?;
+    Ok(Box::new(CineSink {
+        writer: Some(writer),
+        path: path.to_path_buf(),
+        full_scale,
+    }))
+}
+
+impl FrameSink for CineSink {
+    fn push(&mut self, image: &Image, _index: u64, _time_s: f64) -> Result<()> {
+        image.check_finite(&self.path.display().to_string())?;
+        let gray = image.to_gray();
+        let w = self.writer.as_mut().ok_or_else(|| {
+            PhotoelasticError::arg(
+                "CINE",
+                self.path.display(),
+                "the file is already finished",
+                "create a new sink",
+            )
+        })?;
+        w.write_frame(&gray.to_u8(self.full_scale))?;
+        Ok(())
+    }
+
+    fn finish(mut self: Box<Self>) -> Result<Vec<PathBuf>> {
+        let w = self.writer.take().ok_or_else(|| {
+            PhotoelasticError::arg(
+                "CINE",
+                self.path.display(),
+                "the file is already finished",
+                "create a new sink",
+            )
+        })?;
+        Ok(vec![w.finish()?])
+    }
 }
 
 /// What was rendered for one frame.
@@ -160,18 +221,26 @@ pub fn render_movie(
     Ok(reports)
 }
 
-/// Frame rate [Hz] from the median spacing of the listed frame times (None for one frame or
-/// equal times).
-pub fn frame_rate_hz(network: &Network) -> Option<f64> {
-    let mut dt: Vec<f64> = network
-        .frames
-        .windows(2)
-        .map(|w| w[1].time_s - w[0].time_s)
-        .collect();
+/// Timing of the frames at positions `a..b` of the list as a movie with a constant rate:
+/// (frame rate [Hz] from the median spacing, the index within the movie of the frame at t = 0
+/// (the CINE trigger), whether the spacing is uniform to 1e-6). `None` for fewer than two
+/// frames or non-increasing times.
+pub fn movie_timing(network: &Network, frames: (usize, usize)) -> Option<(f64, i64, bool)> {
+    let list = network.frames.get(frames.0..frames.1.min(network.frames.len()))?;
+    let mut dt: Vec<f64> = list.windows(2).map(|w| w[1].time_s - w[0].time_s).collect();
     if dt.is_empty() {
         return None;
     }
     dt.sort_by(|a, b| a.total_cmp(b));
     let m = dt[dt.len() / 2];
-    (m > 0.0).then(|| 1.0 / m)
+    if !m.is_finite() || m <= 0.0 {
+        return None;
+    }
+    let uniform = dt.iter().all(|d| (d - m).abs() <= 1e-6 * m);
+    let trigger = (-list[0].time_s / m).round();
+    Some((
+        1.0 / m,
+        trigger.clamp(i64::MIN as f64, i64::MAX as f64) as i64,
+        uniform,
+    ))
 }

@@ -1,10 +1,14 @@
 //! Force-network folders written by hand, read, and rendered.
 use grainwave_photoelastic::image::Image;
-use grainwave_photoelastic::movie::{FrameSink, MovieOptions, PngSequence, cine_sink, render_movie};
+use grainwave_photoelastic::movie::{
+    FrameSink, MovieOptions, PngSequence, cine_sink, movie_timing, render_movie,
+};
 use grainwave_photoelastic::network::{Network, Partner, Shape, write::write_network};
 use grainwave_photoelastic::render::{RenderOptions, render};
 use grainwave_photoelastic::scene::{bounds, disks_of_frame, fit_grid, render_frame};
 use grainwave_photoelastic::{FringeValue, Optics};
+use grainwave_video::FrameSource;
+use grainwave_video::cine::CineReader;
 use std::f64::consts::PI;
 use std::path::Path;
 
@@ -339,9 +343,30 @@ fn movie_renders_every_frame_with_a_fixed_camera() {
         ..opts
     };
     assert!(render_movie(&net, &optics(), &g, &bad, &mut Collect(vec![]), &mut |_, _| {}).is_err());
-    let e = cine_sink(&dir.path().join("a.cine"), &g, 40e3, 1.0)
-        .err()
-        .unwrap()
-        .to_string();
-    assert!(e.contains("CINE"), "{e}");
+
+    // the same frames as an 8-bit CINE file: read back with grainwave-video, equal to the PNGs
+    let (rate, trigger, uniform) = movie_timing(&net, (1, 4)).unwrap();
+    assert!((rate - 40_000.0).abs() < 1e-6 && uniform);
+    assert_eq!(trigger, -1); // frame 1 is at 25 µs: t = 0 lies one frame before the movie
+    let cine = dir.path().join("movie.cine");
+    let mut sink = cine_sink(&cine, &g, rate, trigger, 1.0, Some(3)).unwrap();
+    render_movie(&net, &optics(), &g, &opts, sink.as_mut(), &mut |_, _| {}).unwrap();
+    assert_eq!(sink.finish().unwrap(), vec![cine.clone()]);
+    let mut reader = CineReader::open(&cine).unwrap();
+    let meta = reader.meta().clone();
+    assert_eq!(
+        (meta.width, meta.height, meta.frame_count),
+        (g.width, g.height, 3)
+    );
+    assert!((meta.frame_rate_hz.unwrap() - 40_000.0).abs() < 1e-6);
+    let png = Image::read_png(&out.join("frame_00002.png")).unwrap();
+    let f = reader.frame(1).unwrap();
+    for row in 0..g.height {
+        for col in 0..g.width {
+            let want = (png.get(col, row, 0) * 255.0).round() as u16;
+            assert_eq!(f.get(col, row), want, "pixel ({col}, {row})");
+        }
+    }
+    // a CINE file needs a positive frame rate
+    assert!(cine_sink(&dir.path().join("b.cine"), &g, 0.0, 0, 1.0, None).is_err());
 }

@@ -263,8 +263,28 @@ fn render_writes_a_png_sequence_and_g2() {
         ],
         &["frames", "selects no frame"],
     );
-    // CINE is behind one function until grainwave-video's writer lands
+    // an 8-bit CINE movie, readable by grainwave-video
     let out4 = t.path().join("m4");
+    ok(&[
+        "render",
+        "--network",
+        net.to_str().unwrap(),
+        "--fringe-value",
+        "200",
+        "--width",
+        "40",
+        "--format",
+        "cine",
+        "--out",
+        out4.to_str().unwrap(),
+    ]);
+    let cine = grainwave_video::cine::CineReader::open(out4.join("movie.cine")).unwrap();
+    use grainwave_video::FrameSource;
+    assert_eq!(cine.meta().frame_count, 3);
+    assert_eq!(cine.meta().width, 40);
+    assert!((cine.meta().frame_rate_hz.unwrap() - 40_000.0).abs() < 1e-6);
+    assert_eq!(summary(&out4)["trigger_frame"], 0);
+    // one frame has no frame rate: CINE needs --frame-rate
     fails_with(
         &[
             "render",
@@ -274,12 +294,30 @@ fn render_writes_a_png_sequence_and_g2() {
             "200",
             "--format",
             "cine",
+            "--frames",
+            "1..2",
             "--out",
-            out4.to_str().unwrap(),
+            t.path().join("m6").to_str().unwrap(),
         ],
-        &["CINE"],
+        &["--frame-rate"],
     );
-    assert!(out4.join("failure.txt").exists() && !out4.join("summary.json").exists());
+    ok(&[
+        "render",
+        "--network",
+        net.to_str().unwrap(),
+        "--fringe-value",
+        "200",
+        "--width",
+        "32",
+        "--format",
+        "cine",
+        "--frames",
+        "1..2",
+        "--frame-rate",
+        "1000",
+        "--out",
+        t.path().join("m7").to_str().unwrap(),
+    ]);
     // a malformed network names the file and line
     std::fs::write(
         net.join("particles_00001.csv"),
@@ -498,5 +536,114 @@ fn g2cal_writes_the_curve_and_the_linear_range() {
             t.path().join("c2").to_str().unwrap(),
         ],
         &["--force-min"],
+    );
+}
+
+/// A pulse travelling at 300 m/s through a chain of disks, rendered as a CINE movie, is timed
+/// by `grainwave video front`: the video pipeline on a simulated experiment recovers the
+/// wave speed.
+#[test]
+fn video_front_recovers_the_speed_of_a_rendered_pulse() {
+    use grainwave_photoelastic::network::write::write_network;
+    use grainwave_photoelastic::network::{Contact, Frame, Particle, Partner, Shape};
+    let t = tempfile::tempdir().unwrap();
+    let (r, l, n) = (2e-3, 3e-3, 16usize);
+    let (speed, width, dt) = (300.0, 6e-3, 12.5e-6);
+    let particles: Vec<Particle> = (0..n)
+        .map(|k| Particle {
+            id: k as i64,
+            position_m: [r + 2.0 * r * k as f64, 0.0, 0.0],
+            radius_m: r,
+            thickness_m: l,
+            shape: Shape::Disk,
+        })
+        .collect();
+    let frames: Vec<Frame> = (0..32)
+        .map(|k| {
+            let time_s = k as f64 * dt;
+            let front = -3.0 * width + speed * time_s;
+            let force = |x: f64| 0.05 + 0.4 * (-((x - front) / width).powi(2)).exp();
+            let mut contacts = Vec::new();
+            for i in 0..=n {
+                let x = 2.0 * r * i as f64; // contact points, walls at both ends
+                let (a, b, nx) = match i {
+                    0 => (0, Partner::Wall(0), -1.0),
+                    i if i == n => (n - 1, Partner::Wall(1), 1.0),
+                    i => (i - 1, Partner::Particle(i), 1.0),
+                };
+                contacts.push(Contact {
+                    i: a,
+                    j: b,
+                    point_m: [x, 0.0, 0.0],
+                    normal: [nx, 0.0, 0.0],
+                    fn_n: force(x),
+                    ft_n: [0.0; 3],
+                    branch_m: [2.0 * r * nx, 0.0, 0.0],
+                    ri_m: r,
+                    rj_m: r,
+                    li_m: l,
+                    lj_m: l,
+                });
+            }
+            Frame {
+                index: k,
+                time_s,
+                particles: particles.clone(),
+                contacts,
+            }
+        })
+        .collect();
+    let net = t.path().join("network");
+    write_network(&net, &frames).unwrap();
+    let movie = t.path().join("movie");
+    ok(&[
+        "render",
+        "--network",
+        net.to_str().unwrap(),
+        "--fringe-value",
+        "200",
+        "--width",
+        "256",
+        "--format",
+        "cine",
+        "--noise",
+        "0.02",
+        "--out",
+        movie.to_str().unwrap(),
+    ]);
+    let s = summary(&movie);
+    let pixel = s["camera"]["pixel_m"].as_f64().unwrap();
+    let x_left = s["camera"]["x_left_m"].as_f64().unwrap();
+    let h = s["camera"]["height"].as_u64().unwrap();
+    // ROIs covering disks 3–4 and 11–12 (same phase along the chain, 8 diameters apart), so
+    // both see the same pattern when the pulse passes
+    let col = |x: f64| ((x - x_left) / pixel).round() as i64;
+    let (a0, w) = (col(6.0 * r), col(10.0 * r) - col(6.0 * r));
+    let b0 = col(22.0 * r);
+    let front = t.path().join("front");
+    let o = Command::new(env!("CARGO_BIN_EXE_grainwave"))
+        .args(["video", "front", movie.join("movie.cine").to_str().unwrap()])
+        .args([
+            "--roi",
+            &format!("a=rect:{a0}:0:{w}:{h}"),
+            "--roi",
+            &format!("b=rect:{b0}:0:{w}:{h}"),
+        ])
+        .args([
+            "--pixel-scale",
+            &pixel.to_string(),
+            "--pick",
+            "mid",
+            "--baseline-frames",
+            "3",
+        ])
+        .args(["--no-plots", "--no-kymograph", "--out", front.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v = summary(&front)["result"]["speed_m_per_s"].as_f64().unwrap();
+    assert!(
+        (v - speed).abs() < 0.03 * speed,
+        "video front speed {v} m/s vs {speed} m/s"
     );
 }

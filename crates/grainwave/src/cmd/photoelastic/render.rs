@@ -7,7 +7,7 @@ use grainwave_io::provenance::Provenance;
 use grainwave_photoelastic::g2::{G2Variant, particle_g2};
 use grainwave_photoelastic::image::{Image, PixelGrid};
 use grainwave_photoelastic::movie::{
-    FrameSink, MovieOptions, PngSequence, cine_sink, frame_rate_hz, render_movie,
+    FrameSink, MovieOptions, PngSequence, cine_sink, movie_timing, render_movie,
 };
 use grainwave_photoelastic::network::Network;
 use grainwave_photoelastic::plots::intensity_trace_figure;
@@ -53,6 +53,9 @@ pub struct RenderArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = MovieFormat::Png)]
     pub format: MovieFormat,
+    /// Frame rate of the movie [Hz] (default: from the median spacing of the frame times).
+    #[arg(long)]
+    pub frame_rate: Option<f64>,
     /// PNG bit depth (8 or 16).
     #[arg(long, default_value_t = 8)]
     pub bit_depth: u8,
@@ -174,6 +177,41 @@ pub(super) fn run_render(a: RenderArgs) -> miette::Result<()> {
         }
     };
     non_negative("--noise", a.noise)?;
+    let (first, end) = (frames.0, frames.1.min(net.frames.len()));
+    if first >= end {
+        return Err(arg_err(
+            "--frames",
+            format!("{}..{}", frames.0, frames.1),
+            &format!("selects no frame (the network lists {})", net.frames.len()),
+            "give positions within frames.csv, e.g. --frames 0..10",
+        ));
+    }
+    let timing = movie_timing(&net, (first, end));
+    let rate = match a.frame_rate {
+        Some(r) => Some(super::positive("--frame-rate", r)?),
+        None => timing.map(|t| t.0),
+    };
+    let trigger = match (a.frame_rate, timing) {
+        (None, Some(t)) => t.1,
+        _ => (-net.frames[first].time_s * rate.unwrap_or(1.0)).round() as i64,
+    };
+    let uniform = timing.map(|t| t.2);
+    if matches!(a.format, MovieFormat::Cine) {
+        if rate.is_none() {
+            return Err(arg_err(
+                "--frame-rate",
+                "missing",
+                "a CINE file needs a frame rate, and the frame times do not give one (one frame, or equal times)",
+                "give --frame-rate HZ",
+            ));
+        }
+        if uniform == Some(false) {
+            eprintln!(
+                "warning: the frame times are not evenly spaced; the CINE file assumes a constant rate of {:.6e} Hz",
+                rate.unwrap_or(0.0)
+            );
+        }
+    }
     let out = OutDir::create(&a.out, a.overwrite)?;
     let result = (|| -> miette::Result<serde_json::Value> {
         let opts = MovieOptions {
@@ -184,10 +222,16 @@ pub(super) fn run_render(a: RenderArgs) -> miette::Result<()> {
             seed: a.seed,
             frames,
         };
-        let rate = frame_rate_hz(&net);
         let mut sink: Box<dyn FrameSink> = match a.format {
             MovieFormat::Png => Box::new(PngSequence::new(&out.file("frames"), a.bit_depth, optics.i0)?),
-            MovieFormat::Cine => cine_sink(&out.file("movie.cine"), &grid, rate.unwrap_or(1.0), optics.i0)?,
+            MovieFormat::Cine => cine_sink(
+                &out.file("movie.cine"),
+                &grid,
+                rate.unwrap_or(1.0),
+                trigger,
+                optics.i0,
+                Some(end - first),
+            )?,
         };
         let total = frames.1.min(net.frames.len()).saturating_sub(frames.0) as u64;
         let bar = indicatif::ProgressBar::new(total);
@@ -246,6 +290,8 @@ pub(super) fn run_render(a: RenderArgs) -> miette::Result<()> {
             "render": opts,
             "format": format!("{:?}", a.format).to_lowercase(),
             "frame_rate_hz": rate,
+            "frame_times_uniform": uniform,
+            "trigger_frame": trigger,
             "frames_rendered": reports.len(),
             "files": files.len(),
             "g2": a.g2.then_some("g2.csv, g2_vs_force.png (G² variant daniels4, mask 0.96 R, intensities / I₀)"),
