@@ -2,7 +2,9 @@
 # Regenerates the example outputs and the pictures of examples/photoelastic/README.md.
 # Run from the repository root: bash examples/photoelastic/make_examples.sh
 set -euo pipefail
-GW="cargo run -q --release --"
+# build once, then run the binaries (a cargo run per step would re-check the whole build)
+cargo build -q --release -p grainwave -p grainwave-photoelastic --example pulse_network
+GW=target/release/grainwave
 OUT=${OUT:-/tmp/grainwave-photoelastic-examples}
 HERE=examples/photoelastic
 mkdir -p "$OUT"
@@ -28,7 +30,7 @@ $GW photoelastic invert --image "$OUT/to_invert/disk.png" --centre-px 60,60 --ra
 $GW photoelastic g2cal --radius 5e-3 --thickness 3e-3 --fringe-value 200 --pixel-size 1e-4 \
     --force-min 0.02 --force-max 20 --points 40 --out "$OUT/g2cal" --overwrite
 # 6. A synthetic pressure pulse (300 m/s) through a packing, rendered as a movie
-cargo run -q --release -p grainwave-photoelastic --example pulse_network -- "$OUT/pulse_network" 24
+target/release/examples/pulse_network "$OUT/pulse_network" 24
 $GW photoelastic render --network "$OUT/pulse_network" --fringe-value 600 --width 480 \
     --supersample 2 --g2 --out "$OUT/pulse_movie" --overwrite
 # 7. The same as an 8-bit CINE with 2 % noise, timed by the video pipeline

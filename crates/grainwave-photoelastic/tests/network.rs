@@ -370,3 +370,36 @@ fn movie_renders_every_frame_with_a_fixed_camera() {
     // a CINE file needs a positive frame rate
     assert!(cine_sink(&dir.path().join("b.cine"), &g, 0.0, 0, 1.0, None).is_err());
 }
+
+/// A contact across a periodic boundary: j's listed centre is a box length away, the contact
+/// point lies on the rim of its image at x_i + b. Accepted; without a consistent branch vector
+/// the point is off j's rim (the help adds that i and j are rows, not ids).
+#[test]
+fn periodic_contacts_are_checked_against_the_image() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let r = 2e-3;
+    let (xa, xb) = (r, 10.0 * r - r); // box [0, 10 r), periodic in x: b's image is at −r
+    std::fs::write(d.join("frames.csv"), "frame,time_s\n0,0\n").unwrap();
+    std::fs::write(
+        d.join("particles_00000.csv"),
+        format!("id,x,y,z,radius,thickness,shape\n7,{xa},0,0,{r},3e-3,disk\n9,{xb},0,0,{r},3e-3,disk\n"),
+    )
+    .unwrap();
+    let header = "i,j,px,py,pz,nx,ny,nz,fn,ftx,fty,ftz,bx,by,bz,ri,rj,li,lj\n";
+    let row = |bx: f64| format!("0,1,0,0,0,-1,0,0,0.5,0,0,0,{bx},0,0,{r},{r},3e-3,3e-3\n");
+    std::fs::write(d.join("contacts_00000.csv"), format!("{header}{}", row(-2.0 * r))).unwrap();
+    let f = Network::open(d).unwrap().load(0).unwrap();
+    assert_eq!(f.contacts.len(), 1);
+    let grid = fit_grid(bounds(&f.particles).unwrap(), 0.02, 64, None).unwrap();
+    let (img, stats) = render_frame(&f, &optics(), &grid, &RenderOptions::default()).unwrap();
+    // both disks carry the contact (one force each), none is drawn unloaded
+    assert_eq!((stats.contact_forces, stats.unloaded_particles), (2, 0));
+    assert!(img.data.iter().all(|v| v.is_finite()) && img.data.iter().any(|&v| v > 0.01));
+    expect_err(
+        d,
+        "contacts_00000.csv",
+        &format!("{header}{}", row(0.0)),
+        &["line 2", "particle 1", "not on its rim"],
+    );
+}

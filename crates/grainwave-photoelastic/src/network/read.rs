@@ -305,7 +305,8 @@ pub fn read_particles(path: &Path) -> Result<Vec<Particle>> {
 pub const RIM_TOLERANCE: f64 = 0.1;
 
 /// Reads a `contacts_NNNNN.csv` of a frame with `particles`. Contact points must lie on the
-/// surface of i (and of j, for particle–particle contacts) within [`RIM_TOLERANCE`].
+/// surface of i (and of j, for particle–particle contacts, or of j's periodic image at
+/// x_i + b) within [`RIM_TOLERANCE`].
 pub fn read_contacts(path: &Path, particles: &[Particle]) -> Result<Vec<Contact>> {
     let n_particles = particles.len();
     let t = Table::read(path, &CONTACT_COLUMNS)?;
@@ -356,17 +357,28 @@ pub fn read_contacts(path: &Path, particles: &[Particle]) -> Result<Vec<Contact>
             ));
         }
         let point = [v[0], v[1], v[2]];
+        let branch = [v[10], v[11], v[12]];
+        let dist = |c: [f64; 3]| {
+            ((point[0] - c[0]).powi(2) + (point[1] - c[1]).powi(2) + (point[2] - c[2]).powi(2)).sqrt()
+        };
         let mut on_rim = vec![i as usize];
         if j >= 0 {
             on_rim.push(j as usize);
         }
         for k in on_rim {
             let q = &particles[k];
-            let d = ((point[0] - q.position_m[0]).powi(2)
-                + (point[1] - q.position_m[1]).powi(2)
-                + (point[2] - q.position_m[2]).powi(2))
-            .sqrt();
-            if (d - q.radius_m).abs() > RIM_TOLERANCE * q.radius_m {
+            let off = |d: f64| (d - q.radius_m).abs() > RIM_TOLERANCE * q.radius_m;
+            let d = dist(q.position_m);
+            // across a periodic boundary j's centre seen from i is x_i + b (its image), with
+            // |b| ≈ R_i + R_j
+            let pi = &particles[i as usize];
+            let reach = pi.radius_m + q.radius_m;
+            let blen = (branch[0].powi(2) + branch[1].powi(2) + branch[2].powi(2)).sqrt();
+            let image = (k != i as usize && (blen - reach).abs() <= RIM_TOLERANCE * reach).then(|| {
+                let c = pi.position_m;
+                dist([c[0] + branch[0], c[1] + branch[1], c[2] + branch[2]])
+            });
+            if off(d) && image.is_none_or(off) {
                 return Err(err(
                     path,
                     Some(line),
@@ -375,7 +387,7 @@ pub fn read_contacts(path: &Path, particles: &[Particle]) -> Result<Vec<Contact>
                         q.radius_m
                     ),
                     format!(
-                        "contact points lie on the particles' surfaces (within {} % of the radius)",
+                        "contact points lie on the particles' surfaces (within {} % of the radius; for j also on the rim of its periodic image at x_i + b, |b| ≈ R_i + R_j); i and j are 0-based rows of particles_NNNNN.csv, not particle ids",
                         RIM_TOLERANCE * 100.0
                     ),
                 ));
