@@ -38,6 +38,8 @@ enum Command {
     Version(cmd::version::Args),
     /// High-speed video: CINE files and image sequences, wave fronts, difference frames, drop batches.
     Video(cmd::video::Args),
+    /// Photoelasticity: disk stresses, polariscope images and movies, G², force inversion.
+    Photoelastic(cmd::photoelastic::Args),
 }
 
 fn main() -> miette::Result<()> {
@@ -51,5 +53,6 @@ fn main() -> miette::Result<()> {
         Command::Bench(a) => cmd::bench::run(a),
         Command::Version(a) => cmd::version::run(a),
         Command::Video(a) => cmd::video::run(a),
+        Command::Photoelastic(a) => cmd::photoelastic::run(a),
     }
 }
