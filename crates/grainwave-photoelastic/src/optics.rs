@@ -60,12 +60,12 @@ impl FringeValue {
         positive("strain-optic coefficient", k)?;
         positive("Young's modulus", young_pa)?;
         positive("wavelength", wavelength_m)?;
-        if !(poisson.is_finite() && poisson > -1.0 && poisson < 0.5) {
+        if !(poisson.is_finite() && poisson > -1.0 && poisson <= 0.5) {
             return Err(PhotoelasticError::arg(
                 "poisson",
                 poisson,
-                "Poisson's ratio of an isotropic solid lies in (−1, 0.5)",
-                "give ν between −1 and 0.5 (about 0.35–0.5 for photoelastic polymers)",
+                "Poisson's ratio of an isotropic solid lies in (−1, 0.5]",
+                "give ν between −1 and 0.5 (0.5 for an incompressible polymer such as PS-4, thesis Table 2.1)",
             ));
         }
         if passes == 0 {

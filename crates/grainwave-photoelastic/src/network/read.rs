@@ -365,9 +365,17 @@ pub fn read_contacts(path: &Path, particles: &[Particle]) -> Result<Vec<Contact>
         if j >= 0 {
             on_rim.push(j as usize);
         }
+        // soft particles overlap: the point may sit inside the rim by up to the overlap
+        let blen_all = (branch[0].powi(2) + branch[1].powi(2) + branch[2].powi(2)).sqrt();
+        let r_i = particles[i as usize].radius_m;
+        let overlap = if j >= 0 {
+            (r_i + particles[j as usize].radius_m - blen_all).max(0.0)
+        } else {
+            (2.0 * (r_i - blen_all)).max(0.0)
+        };
         for k in on_rim {
             let q = &particles[k];
-            let off = |d: f64| (d - q.radius_m).abs() > RIM_TOLERANCE * q.radius_m;
+            let off = |d: f64| (d - q.radius_m).abs() > RIM_TOLERANCE * q.radius_m + overlap;
             let d = dist(q.position_m);
             // across a periodic boundary j's centre seen from i is x_i + b (its image), with
             // |b| ≈ R_i + R_j
@@ -387,7 +395,7 @@ pub fn read_contacts(path: &Path, particles: &[Particle]) -> Result<Vec<Contact>
                         q.radius_m
                     ),
                     format!(
-                        "contact points lie on the particles' surfaces (within {} % of the radius; for j also on the rim of its periodic image at x_i + b, |b| ≈ R_i + R_j); i and j are 0-based rows of particles_NNNNN.csv, not particle ids",
+                        "contact points lie on the particles' surfaces (within {} % of the radius plus the overlap R_i + R_j − |b|; for j also on the rim of its periodic image at x_i + b, |b| ≈ R_i + R_j); i and j are 0-based rows of particles_NNNNN.csv, not particle ids",
                         RIM_TOLERANCE * 100.0
                     ),
                 ));
