@@ -353,7 +353,7 @@ pub fn write_network_frame<const D: usize>(
                 w,
                 "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 slot_of[&c.i],
-                row(c.j as i64),
+                row(c.j),
                 num(c.point[0]),
                 num(c.point[1]),
                 num(c.point[2]),
