@@ -103,6 +103,63 @@ impl<const D: usize> Particles<D> {
         i
     }
 
+    /// Permutes every per-particle array (rotation included): slot `k` takes old slot
+    /// `perm[k]`. `perm` must be a permutation of `0..len()`; `id` moves with the particles, so
+    /// `id[k]` stays the original index of what now lives in slot `k`.
+    ///
+    /// # Panics
+    /// If `perm` is not a permutation of `0..len()` (a programming error, not user input).
+    pub fn reorder(&mut self, perm: &[u32]) {
+        let n = self.len();
+        assert_eq!(perm.len(), n, "reorder: permutation length");
+        let mut seen = vec![false; n];
+        for &k in perm {
+            let k = k as usize;
+            assert!(k < n && !seen[k], "reorder: not a permutation");
+            seen[k] = true;
+        }
+        fn apply<T: Copy>(v: &mut Vec<T>, perm: &[u32]) {
+            if v.len() == perm.len() {
+                *v = perm.iter().map(|&k| v[k as usize]).collect();
+            }
+        }
+        for c in 0..D {
+            apply(&mut self.pos[c], perm);
+            apply(&mut self.vel[c], perm);
+            apply(&mut self.force[c], perm);
+        }
+        apply(&mut self.radius, perm);
+        apply(&mut self.mass, perm);
+        apply(&mut self.inv_mass, perm);
+        apply(&mut self.species, perm);
+        apply(&mut self.id, perm);
+        if let Some(r) = self.rot.as_mut() {
+            for c in 0..3 {
+                apply(&mut r.omega[c], perm);
+                apply(&mut r.torque[c], perm);
+            }
+            apply(&mut r.inv_inertia, perm);
+            apply(&mut r.inertia, perm);
+        }
+    }
+
+    /// Bytes held by the arrays (capacities).
+    pub fn bytes(&self) -> usize {
+        let mut b = (self.radius.capacity() + self.mass.capacity() + self.inv_mass.capacity()) * 8
+            + self.species.capacity() * 2
+            + self.id.capacity() * 4;
+        for c in 0..D {
+            b += (self.pos[c].capacity() + self.vel[c].capacity() + self.force[c].capacity()) * 8;
+        }
+        if let Some(r) = &self.rot {
+            for c in 0..3 {
+                b += (r.omega[c].capacity() + r.torque[c].capacity()) * 8;
+            }
+            b += (r.inv_inertia.capacity() + r.inertia.capacity()) * 8;
+        }
+        b
+    }
+
     /// Position of particle `i`.
     #[inline(always)]
     pub fn position(&self, i: usize) -> [f64; D] {

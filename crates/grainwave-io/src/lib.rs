@@ -4,6 +4,7 @@
 //! - [`outdir`]: run folders that appear whole, or with a `failure.txt`, never half-written.
 //! - [`provenance`]: version, git commit and host recorded in every summary.
 //! - [`json`]: atomic pretty JSON.
+//! - [`benchfile`]: the benchmark packing format (spheres in a cube), as in `../shared/bench/packing/`.
 
 // `!(x > 0.0)` is the deliberate NaN-rejecting form of range checks.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -11,6 +12,7 @@
 #![allow(clippy::result_large_err)]
 
 pub mod atomic;
+pub mod benchfile;
 pub mod csv;
 pub mod error;
 pub mod json;

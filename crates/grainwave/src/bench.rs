@@ -105,3 +105,199 @@ pub fn chain(beads: usize, steps: u64, dt: f64, measure: bool) -> Result<ChainBe
         speed_m_per_s: speed,
     })
 }
+
+/// Settings of the packing benchmark: the material, box and step of the LAMMPS deck
+/// `../shared/bench/packing/in.packing` by default.
+#[derive(Debug, Clone, Serialize)]
+pub struct PackingOptions {
+    /// Young's modulus E [Pa]
+    pub young_modulus_pa: f64,
+    /// Poisson ratio ν
+    pub poisson_ratio: f64,
+    /// density ρ [kg/m³]; `None`: the file's `rho`, else 2500
+    pub density_kg_m3: Option<f64>,
+    /// cube side [m]; `None`: the file's `box`
+    pub box_m: Option<f64>,
+    /// time step [s]
+    pub timestep_s: f64,
+    /// Verlet skin [m]
+    pub skin_m: f64,
+    /// steps to run
+    pub steps: u64,
+}
+
+impl Default for PackingOptions {
+    fn default() -> Self {
+        PackingOptions {
+            young_modulus_pa: 63e9,
+            poisson_ratio: 0.23,
+            density_kg_m3: None,
+            box_m: None,
+            timestep_s: 1e-8,
+            skin_m: 3e-4,
+            steps: 500,
+        }
+    }
+}
+
+/// Result of a packing benchmark.
+#[derive(Debug, Clone, Serialize)]
+pub struct PackingBench {
+    /// the state file
+    pub file: String,
+    /// spheres
+    pub particles: usize,
+    /// pairs in the neighbour list after the build
+    pub pairs: usize,
+    /// pairs in contact after the build
+    pub contacts: usize,
+    /// steps run
+    pub steps: u64,
+    /// rayon threads
+    pub threads: usize,
+    /// time step [s]
+    pub timestep_s: f64,
+    /// cube side used [m]
+    pub box_m: f64,
+    /// whether the box is periodic
+    pub periodic: bool,
+    /// density used [kg/m³]
+    pub density_kg_m3: f64,
+    /// reading the file [s]
+    pub load_seconds: f64,
+    /// building the system (ordering, neighbour list, first forces) [s]
+    pub build_seconds: f64,
+    /// wall time of the stepping loop [s]
+    pub wall_seconds: f64,
+    /// particles × steps / wall seconds
+    pub particle_steps_per_second: f64,
+    /// CPU time of all threads during the steps [s], if known
+    pub cpu_seconds: Option<f64>,
+    /// particles × steps / (CPU seconds / threads): the throughput had every thread had a
+    /// core to itself (on a loaded machine, an upper bound of what the wall time would show)
+    pub particle_steps_per_cpu_second_per_thread: Option<f64>,
+    /// neighbour-list builds during the steps (the initial build not counted)
+    pub neighbor_rebuilds: u64,
+    /// pair evaluations per step (every pair of the half list is evaluated once)
+    pub pair_evaluations_per_step: usize,
+    /// translational kinetic energy before the first step [J]
+    pub kinetic_energy_initial_j: f64,
+    /// translational kinetic energy after the last step [J]
+    pub kinetic_energy_j: f64,
+    /// elastic energy after the last step [J]
+    pub elastic_energy_j: f64,
+    /// |E − E₀| / |E₀| after the last step (E = kinetic + elastic)
+    pub relative_energy_error: f64,
+    /// bytes the engine holds (particles, neighbour lists, kernel buffers)
+    pub engine_bytes: usize,
+    /// peak resident memory of the process [bytes] (Linux: VmHWM), if known
+    pub peak_rss_bytes: Option<u64>,
+    /// peak resident memory per particle [bytes]
+    pub peak_rss_bytes_per_particle: Option<f64>,
+}
+
+/// CPU time used so far by all threads of the process [s] (Linux: the sum of
+/// `/proc/self/task/*/schedstat`), if known. On a shared machine the wall time includes
+/// waiting for a core; this does not.
+pub fn process_cpu_seconds() -> Option<f64> {
+    let mut ns: u64 = 0;
+    for e in std::fs::read_dir("/proc/self/task").ok()? {
+        let p = e.ok()?.path().join("schedstat");
+        let s = std::fs::read_to_string(p).ok()?;
+        ns += s.split_whitespace().next()?.parse::<u64>().ok()?;
+    }
+    Some(ns as f64 * 1e-9)
+}
+
+/// The process's peak resident memory (`VmHWM` of `/proc/self/status`) [bytes].
+pub fn peak_rss_bytes() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+/// Loads the packing `path`, runs `opt.steps` frictionless elastic Hertz steps on the
+/// current rayon pool and reports the throughput and the physics (kinetic energy, energy error).
+pub fn packing(path: &std::path::Path, opt: &PackingOptions) -> Result<PackingBench, crate::RunError> {
+    use grainwave_dem::{SimBox, SystemBuilder};
+    let t0 = std::time::Instant::now();
+    let state = grainwave_io::benchfile::read(path)?;
+    let load_seconds = t0.elapsed().as_secs_f64();
+    let t1 = std::time::Instant::now();
+    let l = opt.box_m.unwrap_or(state.box_m);
+    let rho = opt.density_kg_m3.or(state.density_kg_m3).unwrap_or(2500.0);
+    let mut b = SystemBuilder::<3>::new();
+    let s = b.add_species(Species {
+        name: "glass".into(),
+        shape: Shape::Sphere,
+        material: Material {
+            young_modulus_pa: opt.young_modulus_pa,
+            poisson_ratio: opt.poisson_ratio,
+            density_kg_m3: rho,
+        },
+    });
+    for i in 0..state.len() {
+        b.add_particle(
+            [state.pos[0][i], state.pos[1][i], state.pos[2][i]],
+            [state.vel[0][i], state.vel[1][i], state.vel[2][i]],
+            state.radius[i],
+            s,
+            None,
+        );
+    }
+    let periodic = state.periodic;
+    let file = path.display().to_string();
+    drop(state);
+    b.simbox(SimBox::new([0.0; 3], [l; 3], [periodic; 3])?)
+        .dt(opt.timestep_s)
+        .skin(opt.skin_m)
+        .contact(NormalModel::Hertz, 1.0)
+        .integrator(Integrator::VelocityVerlet);
+    let mut sys = b.build()?;
+    let build_seconds = t1.elapsed().as_secs_f64();
+    let n = sys.particles.len();
+    let pairs = sys.neighbors().pairs.len();
+    let contacts = sys.contact_count();
+    let builds0 = sys.neighbors().builds;
+    let ke0 = sys.particles.kinetic_energy();
+    let e0 = sys.total_energy();
+    let cpu0 = process_cpu_seconds();
+    let start = std::time::Instant::now();
+    for _ in 0..opt.steps {
+        sys.step()?;
+    }
+    let wall = start.elapsed().as_secs_f64();
+    let cpu = cpu0.zip(process_cpu_seconds()).map(|(a, b)| b - a);
+    let threads = rayon::current_num_threads();
+    let peak = peak_rss_bytes();
+    Ok(PackingBench {
+        file,
+        particles: n,
+        pairs,
+        contacts,
+        steps: opt.steps,
+        threads,
+        timestep_s: opt.timestep_s,
+        box_m: l,
+        periodic,
+        density_kg_m3: rho,
+        load_seconds,
+        build_seconds,
+        wall_seconds: wall,
+        particle_steps_per_second: n as f64 * opt.steps as f64 / wall,
+        cpu_seconds: cpu,
+        particle_steps_per_cpu_second_per_thread: cpu
+            .filter(|c| *c > 0.0)
+            .map(|c| n as f64 * opt.steps as f64 / (c / threads as f64)),
+        neighbor_rebuilds: sys.neighbors().builds - builds0,
+        pair_evaluations_per_step: sys.neighbors().pairs.len(),
+        kinetic_energy_initial_j: ke0,
+        kinetic_energy_j: sys.kinetic_energy(),
+        elastic_energy_j: sys.elastic_energy(),
+        relative_energy_error: (sys.total_energy() - e0).abs() / e0.abs(),
+        engine_bytes: sys.memory_bytes(),
+        peak_rss_bytes: peak,
+        peak_rss_bytes_per_particle: peak.map(|p| p as f64 / n as f64),
+    })
+}

@@ -3,6 +3,7 @@
 //! and per-pair recording are compile-time switches, so the benchmark path carries no
 //! measurement code.
 mod chain;
+pub mod dense;
 pub mod frictional;
 pub mod simd;
 

@@ -87,6 +87,13 @@ impl<const D: usize> CellGrid<D> {
         }
     }
 
+    /// Bytes held (capacities).
+    pub(super) fn bytes(&self) -> usize {
+        (self.cell_start.capacity() + self.cell_items.capacity() + self.cell_of.capacity()) * 4
+            + (self.lo.capacity() + self.inv_size.capacity() + self.dims.capacity()) * 8
+            + self.periodic.capacity()
+    }
+
     /// Calls `f(j)` for every particle in the cells around position `x` (each cell once).
     pub(super) fn for_each_near(&self, x: &[f64; D], mut f: impl FnMut(u32)) {
         let mut base = [0isize; D];

@@ -4,6 +4,7 @@
 //! break freely; nothing is fixed at the start.
 
 mod cells;
+pub mod order;
 
 use crate::contact::{ContactLaws, PairCoeff};
 use crate::{DemError, Particles, SimBox, Wall};
@@ -146,6 +147,8 @@ pub struct NeighborList<const D: usize> {
     chain: bool,
     /// scratch per pair for the chain kernel (F/r)
     pub(crate) scratch: Vec<f64>,
+    /// buffers and chunking of the dense pair kernel
+    pub(crate) dense: crate::forces::dense::DenseWorkspace,
 }
 
 impl<const D: usize> NeighborList<D> {
@@ -161,6 +164,7 @@ impl<const D: usize> NeighborList<D> {
             grid: cells::CellGrid::default(),
             chain: false,
             scratch: Vec::new(),
+            dense: Default::default(),
         }
     }
 
@@ -205,6 +209,26 @@ impl<const D: usize> NeighborList<D> {
     /// [`crate::forces::chain_forces`] evaluates without indirection.
     pub fn is_chain(&self) -> bool {
         self.chain
+    }
+
+    /// Bytes held by the lists, the cell grid and the kernels' buffers (capacities).
+    pub fn bytes(&self) -> usize {
+        let pl = &self.pairs;
+        let pairs = pl.start.capacity() * 4
+            + pl.j.capacity() * 4
+            + (pl.k.capacity() + pl.damp.capacity() + pl.rsum.capacity() + pl.kt.capacity()) * 8
+            + pl.kind.capacity();
+        let walls: usize = self
+            .walls
+            .iter()
+            .map(|w| {
+                w.i.capacity() * 4
+                    + (w.k.capacity() + w.damp.capacity() + w.kt.capacity()) * 8
+                    + w.kind.capacity()
+            })
+            .sum();
+        let refs: usize = self.ref_pos.iter().map(|v| v.capacity() * 8).sum();
+        pairs + walls + refs + self.grid.bytes() + self.scratch.capacity() * 8 + self.dense.bytes()
     }
 
     /// Rebuilds both lists.
@@ -321,7 +345,13 @@ impl<const D: usize> NeighborList<D> {
             && bx.periodic.iter().all(|p| !p)
             && pl.len() == n - 1
             && (0..n - 1).all(|i| pl.start[i] as usize == i && pl.j[i] as usize == i + 1);
-        self.scratch.resize(pl.len(), 0.0);
+        // the chain kernel's scratch, one value per pair (nothing for other lists)
+        self.scratch.clear();
+        if self.chain {
+            self.scratch.resize(pl.len(), 0.0);
+        } else {
+            self.scratch.shrink_to_fit();
+        }
         Ok(())
     }
 }

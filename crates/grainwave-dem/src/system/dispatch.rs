@@ -8,28 +8,72 @@ use crate::forces::{self, ContactRecord, ForceTotals, simd::SimdLaw};
 
 impl<const D: usize> System<D> {
     pub(super) fn compute_forces(&mut self) {
+        let simd_chain = D == 1 && self.neighbors.is_chain();
+        let frictional = self.laws.needs_rotation();
+        // the dense kernel: 2-D/3-D, one law for every pair, no friction, no dashpot, no
+        // per-contact recording (it overwrites the forces instead of accumulating them)
+        let dense = (D == 2 || D == 3)
+            && forces::dense::AVAILABLE
+            && !frictional
+            && !self.neighbors.is_chain()
+            && !self.laws.is_damped()
+            && self.record.is_none();
         let p = &mut self.particles;
-        for c in 0..D {
-            p.force[c].iter_mut().for_each(|f| *f = 0.0);
+        if !dense {
+            for c in 0..D {
+                p.force[c].iter_mut().for_each(|f| *f = 0.0);
+            }
         }
         if let Some(r) = p.rot.as_mut() {
             for t in r.torque.iter_mut() {
                 t.iter_mut().for_each(|x| *x = 0.0);
             }
         }
-        let simd_chain = D == 1 && self.neighbors.is_chain();
-        let frictional = self.laws.needs_rotation();
         match (
             self.laws.uniform_kind(),
             self.laws.is_damped(),
             self.record.is_some(),
         ) {
+            (Some(PairKind::Linear), _, _) if dense => self.dense_for(&LinearKernel),
+            (Some(PairKind::Power32), _, _) if dense => self.dense_for(&HertzKernel),
             (Some(PairKind::Linear), d, r) if simd_chain => self.chain_1d_with(&LinearKernel, d, r),
             (Some(PairKind::Power32), d, r) if simd_chain => self.chain_1d_with(&HertzKernel, d, r),
             (Some(PairKind::Linear), d, r) => self.forces_with(&LinearKernel, d, r, frictional),
             (Some(PairKind::Power32), d, r) => self.forces_with(&HertzKernel, d, r, frictional),
             (None, d, r) => self.forces_with(&MixedKernel, d, r, frictional),
         }
+    }
+
+    fn dense_for<L: LawKernel + SimdLaw>(&mut self, law: &L) {
+        let p = &mut self.particles;
+        let mut tot = ForceTotals::default();
+        let (l, il) = (
+            self.simbox.periodic_lengths(),
+            self.simbox.inverse_periodic_lengths(),
+        );
+        let lists = &mut self.neighbors;
+        let (build, skin) = (lists.builds, lists.skin);
+        forces::dense::pair_forces_dense::<D, L>(
+            p,
+            &lists.pairs,
+            l,
+            il,
+            law,
+            &mut lists.dense,
+            skin,
+            build,
+            &mut tot,
+        );
+        let mut scratch = ContactRecord::default();
+        forces::wall_forces::<D, L, false, false>(
+            p,
+            &mut self.walls,
+            &lists.walls,
+            law,
+            &mut scratch,
+            &mut tot,
+        );
+        self.totals = tot;
     }
 
     fn chain_1d_with<L: LawKernel + SimdLaw>(&mut self, law: &L, damp: bool, record: bool) {

@@ -17,6 +17,10 @@ use crate::forces::{ContactRecord, ForceTotals};
 use crate::neighbor::NeighborList;
 use crate::{DemError, Gravity, Integrator, Particles, SimBox, Species, Wall};
 
+/// 2-D and 3-D systems with at least this many particles are stored along a Hilbert curve
+/// (partners near in space are near in memory); smaller ones keep the input order.
+pub const SPATIAL_ORDER_MIN_PARTICLES: usize = 4096;
+
 /// Energy bookkeeping of a run [J].
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct EnergyLedger {
@@ -178,7 +182,14 @@ impl<const D: usize> System<D> {
 
     /// Rebuilds the neighbour lists now (wrapping periodic coordinates into the box) and
     /// carries the per-contact state over.
+    ///
+    /// The first build (when the system is built) stores 2-D and 3-D systems of at least
+    /// [`SPATIAL_ORDER_MIN_PARTICLES`] particles along a Hilbert curve: slots change, and
+    /// `particles.id[slot]` (or [`System::slots_by_id`]) maps them to the input order.
     pub fn rebuild(&mut self) -> Result<(), DemError> {
+        if self.neighbors.builds == 0 && self.step_count == 0 {
+            self.apply_spatial_order();
+        }
         self.disp_bound = 0.0;
         self.wall_bound = 0.0;
         for c in 0..D {
@@ -210,6 +221,73 @@ impl<const D: usize> System<D> {
             self.wall_maps = Some(wall_maps);
         }
         Ok(())
+    }
+
+    /// Pairs of the neighbour list that overlap now (δ > 0).
+    pub fn contact_count(&self) -> usize {
+        let (l, il) = (
+            self.simbox.periodic_lengths(),
+            self.simbox.inverse_periodic_lengths(),
+        );
+        let (p, list) = (&self.particles, &self.neighbors.pairs);
+        let mut count = 0;
+        for i in 0..p.len() {
+            for q in list.start[i] as usize..list.start[i + 1] as usize {
+                let j = list.j[q] as usize;
+                let mut r2 = 0.0;
+                for c in 0..D {
+                    let d = crate::simbox::min_image(p.pos[c][i] - p.pos[c][j], l[c], il[c]);
+                    r2 += d * d;
+                }
+                let rs = p.radius[i] + p.radius[j];
+                count += usize::from(r2 < rs * rs);
+            }
+        }
+        count
+    }
+
+    /// Bytes held by the particles, the neighbour lists, the kernels' buffers and the
+    /// contact history (capacities, not counting the allocator's own overhead).
+    pub fn memory_bytes(&self) -> usize {
+        let hist = |h: &History<D>| h.ft.capacity() * 8 * D + h.a.capacity() * 8;
+        self.particles.bytes()
+            + self.neighbors.bytes()
+            + self.history.as_ref().map_or(0, hist)
+            + self.wall_history.iter().map(hist).sum::<usize>()
+            + self.fixed.capacity() * 8
+    }
+
+    /// For each original particle index (the input order), its slot.
+    pub fn slots_by_id(&self) -> Vec<usize> {
+        let mut slots = vec![usize::MAX; self.particles.len()];
+        for (slot, &id) in self.particles.id.iter().enumerate() {
+            if let Some(s) = slots.get_mut(id as usize) {
+                *s = slot;
+            }
+        }
+        slots
+    }
+
+    /// Sorts the particles along a Hilbert curve (see [`System::rebuild`]); fixed particles
+    /// keep being fixed. Only before anything refers to slots: no history, no records yet.
+    fn apply_spatial_order(&mut self) {
+        let n = self.particles.len();
+        if D < 2 || n < SPATIAL_ORDER_MIN_PARTICLES {
+            return;
+        }
+        let perm = crate::neighbor::order::hilbert_order(&self.particles, &self.simbox);
+        if perm.iter().enumerate().all(|(k, &i)| k == i as usize) {
+            return;
+        }
+        self.particles.reorder(&perm);
+        let mut slot_of = vec![0usize; n];
+        for (k, &i) in perm.iter().enumerate() {
+            slot_of[i as usize] = k;
+        }
+        for f in &mut self.fixed {
+            *f = slot_of[*f];
+        }
+        self.fixed.sort_unstable();
     }
 
     fn hold_fixed(&mut self) {

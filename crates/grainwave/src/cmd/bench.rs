@@ -30,11 +30,53 @@ pub enum Which {
         #[arg(long)]
         json: bool,
     },
+    /// A dense packing of frictionless elastic Hertz spheres read from a state file
+    /// (`x,y,z,r,vx,vy,vz` with a `# box L periodic, rho R` comment line), with the material,
+    /// box and step of the LAMMPS deck `../shared/bench/packing/in.packing` by default.
+    Packing(PackingArgs),
+}
+
+/// Arguments of `grainwave bench packing`.
+#[derive(clap::Args, Debug)]
+pub struct PackingArgs {
+    /// the state file, e.g. ../shared/bench/packing/packing.csv
+    pub file: std::path::PathBuf,
+    /// number of steps
+    #[arg(long, default_value_t = 500)]
+    pub steps: u64,
+    /// worker threads (1 = serial)
+    #[arg(long, default_value_t = 1)]
+    pub threads: usize,
+    /// repetitions (the file is reloaded each time; the fastest is reported)
+    #[arg(long, default_value_t = 1)]
+    pub repeat: usize,
+    /// Young's modulus E [Pa]
+    #[arg(long, default_value_t = 63e9)]
+    pub young_modulus: f64,
+    /// Poisson ratio ν
+    #[arg(long, default_value_t = 0.23)]
+    pub poisson_ratio: f64,
+    /// density ρ [kg/m³] (default: the file's `rho`, else 2500)
+    #[arg(long)]
+    pub density: Option<f64>,
+    /// side of the cube [m] (default: the file's `box`)
+    #[arg(long = "box")]
+    pub box_m: Option<f64>,
+    /// time step [s]
+    #[arg(long, default_value_t = 1e-8)]
+    pub dt: f64,
+    /// Verlet skin [m]
+    #[arg(long, default_value_t = 3e-4)]
+    pub skin: f64,
+    /// print JSON
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Runs the command.
 pub fn run(args: Args) -> miette::Result<()> {
     match args.which {
+        Which::Packing(a) => packing(a),
         Which::Chain {
             beads,
             steps,
@@ -87,4 +129,91 @@ pub fn run(args: Args) -> miette::Result<()> {
             Ok(())
         }
     }
+}
+
+fn packing(a: PackingArgs) -> miette::Result<()> {
+    if a.threads == 0 {
+        miette::bail!("--threads must be at least 1");
+    }
+    if a.steps == 0 {
+        miette::bail!("--steps must be at least 1");
+    }
+    for (name, v) in [
+        ("--dt", a.dt),
+        ("--skin", a.skin),
+        ("--young-modulus", a.young_modulus),
+    ] {
+        if !(v.is_finite() && v > 0.0) {
+            miette::bail!("{name} = {v}; it must be a finite number > 0");
+        }
+    }
+    let opt = bench::PackingOptions {
+        young_modulus_pa: a.young_modulus,
+        poisson_ratio: a.poisson_ratio,
+        density_kg_m3: a.density,
+        box_m: a.box_m,
+        timestep_s: a.dt,
+        skin_m: a.skin,
+        steps: a.steps,
+    };
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(a.threads)
+        .build()
+        .map_err(|e| miette::miette!("cannot start {} threads: {e}", a.threads))?;
+    let mut best: Option<bench::PackingBench> = None;
+    for _ in 0..a.repeat.max(1) {
+        let r = pool.install(|| bench::packing(&a.file, &opt))?;
+        if best
+            .as_ref()
+            .is_none_or(|b| r.particle_steps_per_second > b.particle_steps_per_second)
+        {
+            best = Some(r);
+        }
+    }
+    let r = best.expect("at least one repetition");
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&r).expect("serialisable"));
+        return Ok(());
+    }
+    println!(
+        "grainwave bench packing: {} ({} spheres, {} pairs, {} in contact), {} steps of {:e} s, {} thread{}{}",
+        r.file,
+        r.particles,
+        r.pairs,
+        r.contacts,
+        r.steps,
+        r.timestep_s,
+        r.threads,
+        if r.threads == 1 { "" } else { "s" },
+        if a.repeat > 1 {
+            format!(" (best of {})", a.repeat)
+        } else {
+            String::new()
+        }
+    );
+    println!(
+        "  particle-steps/s      {:.4e}  ({:.3} s for the steps; load {:.2} s, build {:.2} s)",
+        r.particle_steps_per_second, r.wall_seconds, r.load_seconds, r.build_seconds
+    );
+    if let (Some(c), Some(pc)) = (r.cpu_seconds, r.particle_steps_per_cpu_second_per_thread) {
+        println!("  CPU time              {c:.3} s  ({pc:.4e} particle-steps per CPU-second per thread)");
+    }
+    println!("  neighbour rebuilds    {}", r.neighbor_rebuilds);
+    println!(
+        "  kinetic energy        {:.8e} J  (initial {:.8e} J)",
+        r.kinetic_energy_j, r.kinetic_energy_initial_j
+    );
+    println!("  relative energy error {:.3e}", r.relative_energy_error);
+    match (r.peak_rss_bytes, r.peak_rss_bytes_per_particle) {
+        (Some(b), Some(pp)) => println!(
+            "  peak RSS              {:.1} MiB ({pp:.0} bytes/particle; engine {:.0} bytes/particle)",
+            b as f64 / 1048576.0,
+            r.engine_bytes as f64 / r.particles as f64
+        ),
+        _ => println!(
+            "  engine memory         {:.0} bytes/particle",
+            r.engine_bytes as f64 / r.particles as f64
+        ),
+    }
+    Ok(())
 }

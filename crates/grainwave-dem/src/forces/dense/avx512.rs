@@ -1,0 +1,219 @@
+//! The eight-lane kernel (AVX-512F/VL, selected at run time): see [`super`]. Most particles
+//! have at most eight partners in the half list, so one block of eight lanes covers them.
+use super::{Ctx, Rec4, SimdLaw};
+use std::arch::x86_64::*;
+
+#[inline(always)]
+unsafe fn ld(r: &Rec4) -> __m256d {
+    unsafe { _mm256_load_pd(r.0.as_ptr()) }
+}
+
+/// Minimum image, `d − L·round(d/L)` (ties to even), as [`crate::simbox::min_image`].
+#[inline(always)]
+unsafe fn min_image(d: __m512d, l: __m512d, il: __m512d) -> __m512d {
+    unsafe {
+        let k =
+            _mm512_roundscale_pd::<{ _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC }>(_mm512_mul_pd(d, il));
+        _mm512_sub_pd(d, _mm512_mul_pd(l, k))
+    }
+}
+
+/// Running sums of one chunk.
+struct Acc {
+    energy: __m512d,
+    max_ov: __m512d,
+}
+
+/// One block of up to eight pairs `q..q + m` of particle `i` (1 ≤ `m` ≤ 8); masked lanes
+/// use `i` itself and carry a zero force. Returns the block's force on `i`, summed in pair
+/// order.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+unsafe fn block<L: SimdLaw, const WRAP: bool>(
+    ctx: &Ctx<'_>,
+    i: usize,
+    q: usize,
+    m: usize,
+    pi: [__m512d; 4],
+    fi: __m256d,
+    acc: &mut Acc,
+    a: usize,
+    end: usize,
+    force: &mut [Rec4],
+    remote_j: &mut Vec<u32>,
+    remote_f: &mut Vec<Rec4>,
+) -> __m256d {
+    unsafe {
+        let pos = ctx.pos;
+        let (js, ks) = (&ctx.list.j, &ctx.list.k);
+        let valid: __mmask8 = if m >= 8 { 0xff } else { ((1u32 << m) - 1) as u8 };
+        // partners (masked lanes: i itself), their stiffness (masked lanes: 0)
+        let jv = _mm256_mask_loadu_epi32(
+            _mm256_set1_epi32(i as i32),
+            valid,
+            js.as_ptr().add(q) as *const i32,
+        );
+        let k = _mm512_maskz_loadu_pd(valid, ks.as_ptr().add(q));
+        let mut idx = [0u32; 8];
+        _mm256_storeu_si256(idx.as_mut_ptr() as *mut __m256i, jv);
+        let n = pos.len();
+        let rec = |t: usize| {
+            let j = idx[t] as usize;
+            assert!(j < n);
+            ld(pos.get_unchecked(j))
+        };
+        // [P0|P2] [P1|P3] [P4|P6] [P5|P7] → x, y, z, r of the eight partners, in pair order
+        let z02 = _mm512_insertf64x4::<1>(_mm512_castpd256_pd512(rec(0)), rec(2));
+        let z13 = _mm512_insertf64x4::<1>(_mm512_castpd256_pd512(rec(1)), rec(3));
+        let z46 = _mm512_insertf64x4::<1>(_mm512_castpd256_pd512(rec(4)), rec(6));
+        let z57 = _mm512_insertf64x4::<1>(_mm512_castpd256_pd512(rec(5)), rec(7));
+        let a0 = _mm512_unpacklo_pd(z02, z13); // (x0 x1)(z0 z1)(x2 x3)(z2 z3)
+        let b0 = _mm512_unpackhi_pd(z02, z13); // (y0 y1)(r0 r1)(y2 y3)(r2 r3)
+        let a1 = _mm512_unpacklo_pd(z46, z57);
+        let b1 = _mm512_unpackhi_pd(z46, z57);
+        let xj = _mm512_shuffle_f64x2::<0x88>(a0, a1);
+        let zj = _mm512_shuffle_f64x2::<0xdd>(a0, a1);
+        let yj = _mm512_shuffle_f64x2::<0x88>(b0, b1);
+        let rj = _mm512_shuffle_f64x2::<0xdd>(b0, b1);
+        let mut dx = _mm512_sub_pd(pi[0], xj);
+        let mut dy = _mm512_sub_pd(pi[1], yj);
+        let mut dz = _mm512_sub_pd(pi[2], zj);
+        if WRAP {
+            let lv = [0, 1, 2].map(|c| _mm512_set1_pd(ctx.l[c]));
+            let ilv = [0, 1, 2].map(|c| _mm512_set1_pd(ctx.il[c]));
+            dx = min_image(dx, lv[0], ilv[0]);
+            dy = min_image(dy, lv[1], ilv[1]);
+            dz = min_image(dz, lv[2], ilv[2]);
+        }
+        let r2 = _mm512_add_pd(
+            _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
+            _mm512_mul_pd(dz, dz),
+        );
+        let rs = _mm512_add_pd(pi[3], rj);
+        let rs2 = _mm512_mul_pd(rs, rs);
+        let touch = _mm512_mask_cmp_pd_mask::<_CMP_LT_OQ>(valid, r2, rs2);
+        // lanes without contact: r² = rs², δ = 0, zero force
+        let r2 = _mm512_mask_blend_pd(touch, rs2, r2);
+        // 1/r and r = r²/r from the refined estimate (no divider), δ ≥ 0 on contact lanes
+        let inv_r = super::super::simd::rsqrt8(r2);
+        let r = _mm512_mul_pd(r2, inv_r);
+        let delta = _mm512_max_pd(_mm512_maskz_sub_pd(touch, rs, r), _mm512_setzero_pd());
+        let (f, u) = L::elastic8_fast(k, delta);
+        acc.energy = _mm512_add_pd(acc.energy, u);
+        acc.max_ov = _mm512_max_pd(acc.max_ov, delta);
+        let s = _mm512_mul_pd(f, inv_r);
+        let fx = _mm512_mul_pd(s, dx);
+        let fy = _mm512_mul_pd(s, dy);
+        let fz = _mm512_mul_pd(s, dz);
+        // back to records [Fx, Fy, Fz, 0], two per register: (0, 2) (4, 6) (1, 3) (5, 7)
+        let zero = _mm512_setzero_pd();
+        let xy_e = _mm512_unpacklo_pd(fx, fy); // (fx0 fy0)(fx2 fy2)(fx4 fy4)(fx6 fy6)
+        let xy_o = _mm512_unpackhi_pd(fx, fy);
+        let z_e = _mm512_unpacklo_pd(fz, zero); // (fz0 0)(fz2 0)(fz4 0)(fz6 0)
+        let z_o = _mm512_unpackhi_pd(fz, zero);
+        let lo = _mm512_set_epi64(11, 10, 3, 2, 9, 8, 1, 0);
+        let hi = _mm512_set_epi64(15, 14, 7, 6, 13, 12, 5, 4);
+        let r02 = _mm512_permutex2var_pd(xy_e, lo, z_e);
+        let r46 = _mm512_permutex2var_pd(xy_e, hi, z_e);
+        let r13 = _mm512_permutex2var_pd(xy_o, lo, z_o);
+        let r57 = _mm512_permutex2var_pd(xy_o, hi, z_o);
+        let per = [
+            _mm512_castpd512_pd256(r02),
+            _mm512_castpd512_pd256(r13),
+            _mm512_extractf64x4_pd::<1>(r02),
+            _mm512_extractf64x4_pd::<1>(r13),
+            _mm512_castpd512_pd256(r46),
+            _mm512_castpd512_pd256(r57),
+            _mm512_extractf64x4_pd::<1>(r46),
+            _mm512_extractf64x4_pd::<1>(r57),
+        ];
+        let mut fi = fi;
+        let m = m.min(8);
+        let top = _mm256_reduce_max_epu32(jv) as usize;
+        if top < end {
+            for t in 0..m {
+                // the pair order of the generic loop: the sum on i, partner by partner
+                fi = _mm256_add_pd(fi, per[t]);
+                let dst = force.get_unchecked_mut(idx[t] as usize - a);
+                _mm256_store_pd(dst.0.as_mut_ptr(), _mm256_sub_pd(ld(dst), per[t]));
+            }
+        } else {
+            for t in 0..m {
+                fi = _mm256_add_pd(fi, per[t]);
+                let j = idx[t] as usize;
+                if j < end {
+                    let dst = &mut force[j - a];
+                    _mm256_store_pd(dst.0.as_mut_ptr(), _mm256_sub_pd(ld(dst), per[t]));
+                } else {
+                    let mut rec = Rec4::default();
+                    _mm256_store_pd(rec.0.as_mut_ptr(), per[t]);
+                    remote_j.push(j as u32);
+                    remote_f.push(rec);
+                }
+            }
+        }
+        fi
+    }
+}
+
+/// 8-bit lane reduction helper: the largest of eight u32 lanes.
+#[inline(always)]
+unsafe fn _mm256_reduce_max_epu32(v: __m256i) -> u32 {
+    unsafe {
+        let m = _mm_max_epu32(_mm256_castsi256_si128(v), _mm256_extracti128_si256::<1>(v));
+        let m = _mm_max_epu32(m, _mm_shuffle_epi32::<0b01_00_11_10>(m));
+        let m = _mm_max_epu32(m, _mm_shuffle_epi32::<0b10_11_00_01>(m));
+        _mm_cvtsi128_si32(m) as u32
+    }
+}
+
+/// The pairs of slots `a..b`; `force` holds exactly those slots.
+#[target_feature(enable = "avx2,avx512f,avx512vl")]
+pub(super) unsafe fn chunk<L: SimdLaw>(
+    ctx: &Ctx<'_>,
+    a: usize,
+    b: usize,
+    force: &mut [Rec4],
+    remote_j: &mut Vec<u32>,
+    remote_f: &mut Vec<Rec4>,
+) -> (f64, f64) {
+    unsafe {
+        let (pos, start) = (ctx.pos, &ctx.list.start);
+        let len = ctx.list.j.len().min(ctx.list.k.len());
+        assert!(force.len() == b - a && b < start.len() && b <= pos.len() && ctx.wrap.len() >= b);
+        assert!(start[b] as usize <= len);
+        let mut acc = Acc {
+            energy: _mm512_setzero_pd(),
+            max_ov: _mm512_setzero_pd(),
+        };
+        for i in a..b {
+            let (q0, q1) = (start[i] as usize, start[i + 1] as usize);
+            if q0 >= q1 {
+                continue;
+            }
+            let p = &pos[i].0;
+            let pi = [0, 1, 2, 3].map(|c| _mm512_set1_pd(p[c]));
+            let mut fi = _mm256_setzero_pd();
+            let mut q = q0;
+            while q < q1 {
+                let m = (q1 - q).min(8);
+                fi = if ctx.wrap[i] {
+                    block::<L, true>(ctx, i, q, m, pi, fi, &mut acc, a, b, force, remote_j, remote_f)
+                } else {
+                    block::<L, false>(ctx, i, q, m, pi, fi, &mut acc, a, b, force, remote_j, remote_f)
+                };
+                q += 8;
+            }
+            let dst = &mut force[i - a];
+            _mm256_store_pd(dst.0.as_mut_ptr(), _mm256_add_pd(ld(dst), fi));
+        }
+        let mut e = [0.0; 8];
+        let mut m = [0.0; 8];
+        _mm512_storeu_pd(e.as_mut_ptr(), acc.energy);
+        _mm512_storeu_pd(m.as_mut_ptr(), acc.max_ov);
+        (
+            ((e[0] + e[1]) + (e[2] + e[3])) + ((e[4] + e[5]) + (e[6] + e[7])),
+            m.iter().copied().fold(0.0, f64::max),
+        )
+    }
+}

@@ -1,0 +1,368 @@
+//! The dense pair kernel: the frictional-free, undamped, unrecorded pair forces of 2-D and 3-D
+//! packings, four pairs per AVX2 instruction, optionally on several threads.
+//!
+//! Same physics and the same floating-point operations, in the same order per pair, as
+//! [`super::pair_forces`] (no fused multiply-add, IEEE square root and division), so on one
+//! thread the forces are bitwise those of the generic loop. What differs is the data layout:
+//!
+//! - positions and radii are packed once per evaluation into 32-byte records `[x, y, z, r]`,
+//!   so a partner costs one aligned load (transposed four at a time in registers) and the
+//!   sum of radii comes from the records instead of the pair list;
+//! - forces accumulate in 32-byte records too (one load–subtract–store per partner, in pair
+//!   order), then are unpacked into the particles' arrays, which zeroes the records again;
+//! - each particle's pairs (`j > i`, the half list) are taken four at a time, the contact
+//!   test is a mask and lanes without contact carry a zero force: no branch per pair.
+//!
+//! Threads own contiguous ranges of slots (chunks balanced by pair count; with particles
+//! stored along a space-filling curve a chunk is a compact region). A chunk writes the forces
+//! of its own slots directly; a pair whose partner lies in a later chunk stores that
+//! partner's force in the chunk's remote buffer, applied after the parallel phase in chunk
+//! order. No atomics, no locks, and the result depends only on the chunking, which depends
+//! only on the number of threads: bitwise reproducible at a fixed thread count.
+use super::ForceTotals;
+use super::simd::SimdLaw;
+use crate::Particles;
+use crate::contact::LawKernel;
+use crate::neighbor::PairList;
+
+/// True when this build has the AVX2 kernel (x86-64 with AVX2, the default x86-64-v3 build).
+pub const AVAILABLE: bool = cfg!(all(target_arch = "x86_64", target_feature = "avx2"));
+
+/// One 32-byte record: `[x, y, z, r]` for positions, `[Fx, Fy, Fz, 0]` for forces.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[repr(C, align(32))]
+pub struct Rec4(pub [f64; 4]);
+
+/// Smallest chunk worth a thread of its own [particles].
+const MIN_CHUNK: usize = 2048;
+/// Chunks per thread (a few, so that work stealing evens out a busy core).
+const CHUNKS_PER_THREAD: usize = 4;
+/// Block of slots for the packing and unpacking passes.
+const BLOCK: usize = 8192;
+
+/// What one chunk produced.
+#[derive(Debug, Clone, Default)]
+struct ChunkOut {
+    remote_j: Vec<u32>,
+    remote_f: Vec<Rec4>,
+    remote: usize,
+    energy: f64,
+    max_overlap: f64,
+}
+
+/// Buffers and chunking of the dense kernel, kept between evaluations (no allocation per
+/// step: everything is sized when the neighbour list or the thread count changes).
+#[derive(Debug, Clone, Default)]
+pub struct DenseWorkspace {
+    pos: Vec<Rec4>,
+    force: Vec<Rec4>,
+    /// chunk boundaries (slots), `chunks.len() − 1` chunks
+    chunks: Vec<usize>,
+    out: Vec<ChunkOut>,
+    /// per slot: has a pair across a periodic boundary
+    wrap: Vec<bool>,
+    /// (neighbour-list build, threads) the chunking was made for
+    planned: Option<(u64, usize)>,
+}
+
+impl DenseWorkspace {
+    /// Number of chunks of the current plan (1 on one thread).
+    pub fn chunk_count(&self) -> usize {
+        self.chunks.len().saturating_sub(1)
+    }
+
+    /// Number of remote (cross-chunk) partners of the current plan.
+    pub fn remote_pairs(&self) -> usize {
+        self.out.iter().map(|o| o.remote).sum()
+    }
+
+    /// Bytes held by the workspace.
+    pub fn bytes(&self) -> usize {
+        (self.pos.capacity() + self.force.capacity()) * 32
+            + self.wrap.capacity()
+            + self
+                .out
+                .iter()
+                .map(|o| o.remote_j.capacity() * 4 + o.remote_f.capacity() * 32)
+                .sum::<usize>()
+    }
+
+    /// Sizes the buffers, cuts the chunks and marks the particles whose pairs may cross a
+    /// periodic boundary, once per neighbour-list build (and thread count).
+    fn plan<const D: usize>(
+        &mut self,
+        list: &PairList,
+        pos: &[Vec<f64>; D],
+        l: &[f64; D],
+        skin: f64,
+        build: u64,
+        threads: usize,
+    ) {
+        let n = pos[0].len();
+        if self.planned == Some((build, threads)) && self.pos.len() == n {
+            return;
+        }
+        // Positions are wrapped only at a rebuild, and until the next one each particle
+        // moves less than skin/2 from where it was then (relative to its partner, less than
+        // 2·skin between any two evaluations): a pair whose raw separation stays below
+        // L/2 − 2·skin on every periodic axis has the minimum image d itself, exactly.
+        self.wrap.clear();
+        self.wrap.resize(n, false);
+        for i in 0..n {
+            for &j in &list.j[list.start[i] as usize..list.start[i + 1] as usize] {
+                let j = j as usize;
+                let crosses =
+                    (0..D).any(|c| l[c] > 0.0 && (pos[c][i] - pos[c][j]).abs() + 2.0 * skin >= 0.5 * l[c]);
+                if crosses {
+                    self.wrap[i] = true;
+                    break;
+                }
+            }
+        }
+        self.pos.resize(n, Rec4::default());
+        self.force.clear();
+        self.force.resize(n, Rec4::default());
+        let want = if threads <= 1 {
+            1
+        } else {
+            (threads * CHUNKS_PER_THREAD).min(n / MIN_CHUNK).max(1)
+        };
+        // cut where the cumulative cost (pairs + particles) crosses equal shares
+        self.chunks.clear();
+        self.chunks.push(0);
+        let total = (list.len() + n) as f64;
+        let mut next = 1;
+        for i in 0..n {
+            let done = (list.start[i + 1] as usize + i + 1) as f64;
+            if next < want && done >= total * next as f64 / want as f64 {
+                self.chunks.push(i + 1);
+                next += 1;
+            }
+        }
+        if *self.chunks.last().unwrap_or(&0) != n {
+            self.chunks.push(n);
+        }
+        self.chunks.dedup();
+        let c = self.chunks.len() - 1;
+        self.out.resize_with(c, ChunkOut::default);
+        self.out.truncate(c);
+        for (k, o) in self.out.iter_mut().enumerate() {
+            let (a, b) = (self.chunks[k], self.chunks[k + 1]);
+            let (p0, p1) = (list.start[a] as usize, list.start[b] as usize);
+            let remote = list.j[p0..p1].iter().filter(|&&j| j as usize >= b).count();
+            o.remote = remote;
+            o.remote_j = Vec::with_capacity(remote);
+            o.remote_f = Vec::with_capacity(remote);
+        }
+        self.planned = Some((build, threads));
+    }
+}
+
+/// Pair forces of the half list `list` into `p.force` (overwritten, not accumulated), with
+/// their elastic energy and largest overlap added to `tot`. `l`/`il` are the periodic
+/// lengths and their inverses (0 on open axes); `skin` the Verlet skin [m] and `build` the
+/// neighbour list's build count (the chunking is redone when it changes). Runs on the current rayon pool's threads.
+///
+/// # Panics
+/// When called in a build without the kernel ([`AVAILABLE`] false) or with `D` not 2 or 3.
+#[allow(clippy::too_many_arguments)]
+pub fn pair_forces_dense<const D: usize, L: LawKernel + SimdLaw>(
+    p: &mut Particles<D>,
+    list: &PairList,
+    l: [f64; D],
+    il: [f64; D],
+    _law: &L,
+    ws: &mut DenseWorkspace,
+    skin: f64,
+    build: u64,
+    tot: &mut ForceTotals,
+) {
+    assert!(AVAILABLE && (D == 2 || D == 3), "dense kernel unavailable");
+    let threads = rayon::current_num_threads();
+    ws.plan(list, &p.pos, &l, skin, build, threads);
+    let parallel = ws.chunks.len() > 2;
+    pack(p, &mut ws.pos, parallel);
+    let mut l3 = [0.0; 3];
+    let mut il3 = [0.0; 3];
+    l3[..D].copy_from_slice(&l);
+    il3[..D].copy_from_slice(&il);
+    let ctx = Ctx {
+        pos: &ws.pos,
+        list,
+        l: l3,
+        il: il3,
+        wrap: &ws.wrap,
+        avx512: avx512(),
+    };
+    run_chunks::<L>(&ctx, &ws.chunks, &mut ws.force, &mut ws.out, parallel);
+    let mut energy = 0.0;
+    let mut max_ov: f64 = 0.0;
+    for o in &mut ws.out {
+        for (&j, f) in o.remote_j.iter().zip(&o.remote_f) {
+            let t = &mut ws.force[j as usize].0;
+            for c in 0..3 {
+                t[c] -= f.0[c];
+            }
+        }
+        o.remote_j.clear();
+        o.remote_f.clear();
+        energy += o.energy;
+        max_ov = max_ov.max(o.max_overlap);
+    }
+    unpack(&mut ws.force, &mut p.force, parallel);
+    tot.elastic_energy_j += energy;
+    tot.max_overlap_m = tot.max_overlap_m.max(max_ov);
+}
+
+/// True when the CPU runs the AVX-512 build of the kernel (detected once).
+fn avx512() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        static DETECTED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+        *DETECTED.get_or_init(|| {
+            std::env::var_os("GRAINWAVE_NO_AVX512").is_none()
+                && is_x86_feature_detected!("avx512f")
+                && is_x86_feature_detected!("avx512vl")
+        })
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    false
+}
+
+/// `[x, y, z, r]` records from the particles' arrays.
+fn pack<const D: usize>(p: &Particles<D>, pos: &mut [Rec4], parallel: bool) {
+    let fill = |k: usize, blk: &mut [Rec4]| {
+        let a = k * BLOCK;
+        for (o, rec) in blk.iter_mut().enumerate() {
+            let i = a + o;
+            let mut r = [0.0; 4];
+            for c in 0..D {
+                r[c] = p.pos[c][i];
+            }
+            r[3] = p.radius[i];
+            rec.0 = r;
+        }
+    };
+    if parallel {
+        use rayon::prelude::*;
+        pos.par_chunks_mut(BLOCK)
+            .enumerate()
+            .for_each(|(k, b)| fill(k, b));
+    } else {
+        pos.chunks_mut(BLOCK).enumerate().for_each(|(k, b)| fill(k, b));
+    }
+}
+
+/// Forces from the records into the particles' arrays; the records are zeroed for the next
+/// evaluation.
+fn unpack<const D: usize>(rec: &mut [Rec4], force: &mut [Vec<f64>; D], parallel: bool) {
+    let n = rec.len();
+    let parts: [&mut [f64]; D] = force.each_mut().map(|v| &mut v[..n]);
+    unpack_range(rec, parts, parallel);
+}
+
+fn unpack_range<const D: usize>(rec: &mut [Rec4], out: [&mut [f64]; D], parallel: bool) {
+    if !parallel || rec.len() <= BLOCK {
+        for (o, r) in rec.iter_mut().enumerate() {
+            for c in 0..D {
+                out[c][o] = r.0[c];
+            }
+            *r = Rec4::default();
+        }
+        return;
+    }
+    // halve at a block boundary (no allocation: the halves are slices of the same arrays)
+    let mid = rec.len().div_ceil(2 * BLOCK) * BLOCK;
+    let (ra, rb) = rec.split_at_mut(mid);
+    let mut lo: [Option<&mut [f64]>; D] = std::array::from_fn(|_| None);
+    let mut hi: [Option<&mut [f64]>; D] = std::array::from_fn(|_| None);
+    for (c, s) in out.into_iter().enumerate() {
+        let (a, b) = s.split_at_mut(mid);
+        lo[c] = Some(a);
+        hi[c] = Some(b);
+    }
+    let lo = lo.map(|s| s.expect("every component split"));
+    let hi = hi.map(|s| s.expect("every component split"));
+    rayon::join(|| unpack_range(ra, lo, true), || unpack_range(rb, hi, true));
+}
+
+struct Ctx<'a> {
+    pos: &'a [Rec4],
+    list: &'a PairList,
+    l: [f64; 3],
+    il: [f64; 3],
+    /// per slot: has a pair across a periodic boundary
+    wrap: &'a [bool],
+    /// run the AVX-512 build of the kernel
+    avx512: bool,
+}
+
+/// Runs chunks `out` (boundaries `bounds`, one more than chunks) on `force`, which holds
+/// exactly the slots `bounds[0]..bounds[last]`; halves the range recursively with
+/// `rayon::join` when parallel.
+fn run_chunks<L: SimdLaw>(
+    ctx: &Ctx<'_>,
+    bounds: &[usize],
+    force: &mut [Rec4],
+    out: &mut [ChunkOut],
+    parallel: bool,
+) {
+    if out.len() == 1 {
+        let (a, b) = (bounds[0], bounds[1]);
+        let o = &mut out[0];
+        let (e, m) = chunk::<L>(ctx, a, b, force, &mut o.remote_j, &mut o.remote_f);
+        o.energy = e;
+        o.max_overlap = m;
+        return;
+    }
+    let mid = out.len() / 2;
+    let (fl, fr) = force.split_at_mut(bounds[mid] - bounds[0]);
+    let (ol, or) = out.split_at_mut(mid);
+    let (bl, br) = (&bounds[..=mid], &bounds[mid..]);
+    if parallel {
+        rayon::join(
+            || run_chunks::<L>(ctx, bl, fl, ol, true),
+            || run_chunks::<L>(ctx, br, fr, or, true),
+        );
+    } else {
+        run_chunks::<L>(ctx, bl, fl, ol, false);
+        run_chunks::<L>(ctx, br, fr, or, false);
+    }
+}
+
+#[cfg(all(target_arch = "x86_64", target_feature = "avx2"))]
+fn chunk<L: SimdLaw>(
+    ctx: &Ctx<'_>,
+    a: usize,
+    b: usize,
+    force: &mut [Rec4],
+    remote_j: &mut Vec<u32>,
+    remote_f: &mut Vec<Rec4>,
+) -> (f64, f64) {
+    // SAFETY: AVX2 is enabled at compile time (cfg above), AVX-512 checked at run time; the
+    // kernel checks its ranges up front (list invariants: `start` ascending, `j[q] < n`).
+    unsafe {
+        if ctx.avx512 {
+            avx512::chunk::<L>(ctx, a, b, force, remote_j, remote_f)
+        } else {
+            avx2::chunk::<L>(ctx, a, b, force, remote_j, remote_f)
+        }
+    }
+}
+
+#[cfg(not(all(target_arch = "x86_64", target_feature = "avx2")))]
+fn chunk<L: SimdLaw>(
+    _ctx: &Ctx<'_>,
+    _a: usize,
+    _b: usize,
+    _force: &mut [Rec4],
+    _remote_j: &mut Vec<u32>,
+    _remote_f: &mut Vec<Rec4>,
+) -> (f64, f64) {
+    unreachable!("the dense kernel needs AVX2")
+}
+
+#[cfg(all(target_arch = "x86_64", target_feature = "avx2"))]
+mod avx2;
+#[cfg(all(target_arch = "x86_64", target_feature = "avx2"))]
+mod avx512;
