@@ -3,7 +3,10 @@
 //!
 //! Same physics and the same floating-point operations, in the same order per pair, as
 //! [`super::pair_forces`] (no fused multiply-add, IEEE square root and division), so on one
-//! thread the forces are bitwise those of the generic loop. What differs is the data layout:
+//! thread the AVX2 kernel's forces are bitwise those of the generic loop; the AVX-512 kernel
+//! (chosen at run time; `GRAINWAVE_NO_AVX512=1` turns it off) takes √δ as δ/√δ from a refined
+//! reciprocal-square-root estimate (within 2 ulp), so it agrees to round-off. What differs is
+//! the data layout:
 //!
 //! - positions and radii are packed once per evaluation into 32-byte records `[x, y, z, r]`,
 //!   so a partner costs one aligned load (transposed four at a time in registers) and the

@@ -1,0 +1,126 @@
+#!/usr/bin/env bash
+# grainwave vs LAMMPS on the dense Hertz packing of ../shared/bench/packing/, on this machine,
+# one code after the other (interleaved repetitions), with 1 and 2 threads / MPI ranks.
+#
+#   bench/vs-lammps.sh [STEPS] [REPS] [THREADS...]      (defaults: 500 3 1 2)
+#
+# Environment: PACKING_DIR (default: ../shared/bench/packing from the repository root),
+# GRAINWAVE (the binary; default: target/release/grainwave, built if missing),
+# RESULTS (a file to which the table is also written).
+#
+# Prints one line per run, then a table: code, threads, median particle-steps/s (min–max),
+# ratio to LAMMPS at the same thread count, grainwave's scaling over its own single-thread
+# figure, and both codes' translational kinetic energy after STEPS steps (they must agree:
+# 0.0052855345 J after 500 steps).
+set -euo pipefail
+
+STEPS=${1:-500}
+REPS=${2:-3}
+shift $(($# < 2 ? $# : 2))
+THREADS=("$@")
+[ ${#THREADS[@]} -gt 0 ] || THREADS=(1 2)
+
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+DIR=${PACKING_DIR:-$ROOT/../shared/bench/packing}
+GW=${GRAINWAVE:-$ROOT/target/release/grainwave}
+
+die() { echo "vs-lammps: $*" >&2; exit 1; }
+case $STEPS in '' | *[!0-9]* | 0) die "STEPS must be a positive integer, got '$STEPS'" ;; esac
+case $REPS in '' | *[!0-9]* | 0) die "REPS must be a positive integer, got '$REPS'" ;; esac
+for t in "${THREADS[@]}"; do
+    case $t in '' | *[!0-9]* | 0) die "thread counts must be positive integers, got '$t'" ;; esac
+done
+[ -f "$DIR/packing.csv" ] || die "no $DIR/packing.csv (set PACKING_DIR)"
+[ -f "$DIR/in.packing" ] && [ -f "$DIR/packing.data" ] || die "no in.packing/packing.data in $DIR"
+
+if ! command -v lmp >/dev/null; then
+    echo "vs-lammps: installing LAMMPS (apt-get install -y lammps)" >&2
+    SUDO=; [ "$(id -u)" = 0 ] || SUDO=sudo
+    $SUDO apt-get install -y lammps >&2 || { $SUDO apt-get update >&2 && $SUDO apt-get install -y lammps >&2; } ||
+        die "could not install LAMMPS; install the 'lammps' package (binary lmp) and rerun"
+fi
+if [ ! -x "$GW" ]; then
+    echo "vs-lammps: building grainwave (cargo build --release -p grainwave)" >&2
+    (cd "$ROOT" && cargo build --release -p grainwave >&2)
+fi
+MPIRUN=(mpirun)
+[ "$(id -u)" = 0 ] && MPIRUN+=(--allow-run-as-root)
+MPIRUN+=(--bind-to none)
+
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+RAW=$TMP/raw # code threads particle_steps_per_s kinetic_energy_J
+
+json_num() { sed -n "s/^ *\"$1\": *\([-0-9.eE+]*\),\{0,1\}$/\1/p" "$2" | head -1; }
+
+run_grainwave() { # threads rep
+    local out=$TMP/gw-$1-$2.json
+    "$GW" bench packing "$DIR/packing.csv" --steps "$STEPS" --threads "$1" --json >"$out" ||
+        die "grainwave failed (threads $1)"
+    local pss ke err rb
+    pss=$(json_num particle_steps_per_second "$out")
+    ke=$(json_num kinetic_energy_j "$out")
+    err=$(json_num relative_energy_error "$out")
+    rb=$(json_num neighbor_rebuilds "$out")
+    echo "grainwave $1 $pss $ke" >>"$RAW"
+    printf '  grainwave  threads %d  rep %d: %.4g particle-steps/s, KE %.10g J, energy error %.2g, %d rebuilds\n' \
+        "$1" "$2" "$pss" "$ke" "$err" "$rb" >&2
+}
+
+run_lammps() { # ranks rep
+    local out=$TMP/lmp-$1-$2.txt
+    if [ "$1" = 1 ]; then
+        (cd "$DIR" && OMP_NUM_THREADS=1 lmp -in in.packing -var nsteps "$STEPS" -log none -nocite) >"$out" 2>&1 ||
+            die "LAMMPS failed (1 rank): $(tail -3 "$out")"
+    else
+        (cd "$DIR" && OMP_NUM_THREADS=1 "${MPIRUN[@]}" -np "$1" lmp -in in.packing -var nsteps "$STEPS" -log none -nocite) \
+            >"$out" 2>&1 || die "LAMMPS failed ($1 ranks): $(tail -3 "$out")"
+    fi
+    # "Loop time of T on P procs for S steps with N atoms"; thermo line "S ke pe etotal"
+    local t n ke
+    read -r t n < <(awk '/^Loop time of/ {print $4, $(NF-1)}' "$out")
+    ke=$(awk -v s="$STEPS" '$1 == s && NF == 4 {print $2}' "$out" | tail -1)
+    [ -n "$t" ] && [ -n "$ke" ] || die "cannot read LAMMPS's loop time or ke from its output: $(tail -3 "$out")"
+    local pss
+    pss=$(awk -v t="$t" -v n="$n" -v s="$STEPS" 'BEGIN {printf "%.6e", n * s / t}')
+    echo "LAMMPS $1 $pss $ke" >>"$RAW"
+    printf '  LAMMPS     ranks   %d  rep %d: %.4g particle-steps/s, KE %s J (loop %s s)\n' "$1" "$2" "$pss" "$ke" "$t" >&2
+}
+
+echo "vs-lammps: $STEPS steps, $REPS repetitions, threads ${THREADS[*]}, $(nproc) cores, $(date -u +%FT%TZ)" >&2
+echo "  grainwave $("$GW" --version 2>/dev/null | head -1), commit $(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo '?')" >&2
+echo "  $(lmp -h 2>/dev/null | grep -m1 'Large-scale' | sed 's/^ *//')" >&2
+for rep in $(seq 1 "$REPS"); do
+    for t in "${THREADS[@]}"; do
+        run_grainwave "$t" "$rep"
+        run_lammps "$t" "$rep"
+    done
+done
+
+stat() { # code threads → "median min max ke"
+    awk -v c="$1" -v t="$2" '$1 == c && $2 == t {print $3, $4}' "$RAW" | sort -g |
+        awk '{v[NR] = $1; k = $2} END {
+            if (NR == 0) exit 1
+            m = (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2
+            print m, v[1], v[NR], k }'
+}
+
+{
+    echo
+    echo "| code | threads | particle-steps/s (median of $REPS) | min–max | vs LAMMPS | vs own 1 thread | KE after $STEPS steps [J] |"
+    echo "|---|---|---|---|---|---|---|"
+    gw1=
+    lmp1=
+    for t in "${THREADS[@]}"; do
+        read -r lm lmin lmax lke < <(stat LAMMPS "$t")
+        read -r gm gmin gmax gke < <(stat grainwave "$t")
+        [ "$t" = 1 ] && gw1=$gm && lmp1=$lm
+        awk -v t="$t" -v lm="$lm" -v lmin="$lmin" -v lmax="$lmax" -v lke="$lke" \
+            -v gm="$gm" -v gmin="$gmin" -v gmax="$gmax" -v gke="$gke" -v g1="$gw1" -v l1="$lmp1" 'BEGIN {
+            ls = (l1 != "") ? sprintf("%.2f×", lm / l1) : "–"
+            gs = (g1 != "") ? sprintf("%.2f×", gm / g1) : "–"
+            printf "| LAMMPS | %d | %.3g | %.3g–%.3g | 1 | %s | %s |\n", t, lm, lmin, lmax, ls, lke
+            printf "| grainwave | %d | %.3g | %.3g–%.3g | **%.2f×** | %s | %.8g |\n", t, gm, gmin, gmax, gm / lm, gs, gke
+        }'
+    done
+} | tee ${RESULTS:+"$RESULTS"}

@@ -1,0 +1,226 @@
+//! The dense pair kernel (frictionless, undamped, unrecorded 2-D/3-D packings) against the
+//! generic pair loop, which the same systems take when contacts are recorded: same physics to
+//! round-off, on one and two threads, across neighbour-list rebuilds; and the Hilbert order.
+use grainwave_dem::contact::{LinearStiffness, NormalModel};
+use grainwave_dem::{Material, Shape, SimBox, Species, System, SystemBuilder};
+
+const D_M: f64 = 3e-3;
+
+fn glass() -> Species {
+    Species {
+        name: "glass".into(),
+        shape: Shape::Sphere,
+        material: Material {
+            young_modulus_pa: 63e9,
+            poisson_ratio: 0.23,
+            density_kg_m3: 2500.0,
+        },
+    }
+}
+
+/// Deterministic numbers in [−½, ½).
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+    }
+}
+
+/// A jittered, compressed fcc packing of `cells`³ cells (4 spheres each) in a periodic cube,
+/// every nearest-neighbour pair overlapping, velocities up to `v` m/s per component.
+fn fcc(cells: usize, v: f64, skin: f64, record: bool) -> System<3> {
+    let a = 2f64.sqrt() * D_M * (1.0 - 2e-4);
+    let l = cells as f64 * a;
+    let mut b = SystemBuilder::<3>::new();
+    let s = b.add_species(glass());
+    let mut rnd = Lcg(7);
+    for i in 0..cells {
+        for j in 0..cells {
+            for k in 0..cells {
+                for off in [[0.0, 0.0, 0.0], [0.5, 0.5, 0.0], [0.5, 0.0, 0.5], [0.0, 0.5, 0.5]] {
+                    let x = [i as f64 + off[0], j as f64 + off[1], k as f64 + off[2]]
+                        .map(|c| (c * a + 1e-5 * D_M * rnd.next()).rem_euclid(l));
+                    let u = [v * rnd.next(), v * rnd.next(), v * rnd.next()];
+                    b.add_particle(x, u, 0.5 * D_M * (1.0 + 1e-5 * rnd.next()), s, None);
+                }
+            }
+        }
+    }
+    b.simbox(SimBox::new([0.0; 3], [l; 3], [true; 3]).unwrap())
+        .contact(NormalModel::Hertz, 1.0)
+        .skin(skin)
+        .dt(1e-8)
+        .record_contacts(record);
+    b.build().unwrap()
+}
+
+/// A compressed triangular lattice of `rows` × `cols` disks (sphere inertia) in a periodic
+/// rectangle, linear springs (the other law of the dense kernel).
+fn hex2d(rows: usize, cols: usize, v: f64, skin: f64, record: bool) -> System<2> {
+    let a = D_M * (1.0 - 2e-4);
+    let h = a * 3f64.sqrt() / 2.0;
+    let (lx, ly) = (cols as f64 * a, rows as f64 * h);
+    let mut b = SystemBuilder::<2>::new();
+    let s = b.add_species(glass());
+    let mut rnd = Lcg(11);
+    for r in 0..rows {
+        for c in 0..cols {
+            let x = (c as f64 + 0.5 * (r % 2) as f64) * a;
+            let y = r as f64 * h;
+            let u = [v * rnd.next(), v * rnd.next()];
+            b.add_particle([x, y], u, 0.5 * D_M * (1.0 + 1e-5 * rnd.next()), s, None);
+        }
+    }
+    b.simbox(SimBox::new([0.0; 2], [lx, ly], [true; 2]).unwrap())
+        .contact(NormalModel::Linear(LinearStiffness::Pair(1e6)), 1.0)
+        .skin(skin)
+        .dt(1e-8)
+        .record_contacts(record);
+    b.build().unwrap()
+}
+
+/// Positions and velocities in the input order (slots may differ between systems).
+fn state<const D: usize>(s: &System<D>) -> Vec<([f64; D], [f64; D])> {
+    let p = &s.particles;
+    s.slots_by_id()
+        .into_iter()
+        .map(|k| (p.position(k), std::array::from_fn(|c| p.vel[c][k])))
+        .collect()
+}
+
+fn run<const D: usize>(s: &mut System<D>, steps: usize) {
+    for _ in 0..steps {
+        s.step().unwrap();
+    }
+}
+
+fn pool(threads: usize) -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+}
+
+/// Largest difference of velocities relative to the largest speed, and of positions [m].
+fn diff<const D: usize>(a: &[([f64; D], [f64; D])], b: &[([f64; D], [f64; D])]) -> (f64, f64) {
+    let vmax = a
+        .iter()
+        .flat_map(|s| s.1.iter().map(|v| v.abs()))
+        .fold(0.0, f64::max);
+    let (mut dv, mut dx) = (0.0f64, 0.0f64);
+    for (s, t) in a.iter().zip(b) {
+        for c in 0..D {
+            dx = dx.max((s.0[c] - t.0[c]).abs());
+            dv = dv.max((s.1[c] - t.1[c]).abs());
+        }
+    }
+    (dv / vmax, dx)
+}
+
+#[test]
+fn dense_kernel_matches_the_generic_loop_in_3d() {
+    // 11³·4 = 5324 spheres: stored along the Hilbert curve, two chunks on two threads; a small
+    // skin and fast grains so that the lists are rebuilt several times
+    let (cells, v, skin, steps) = (11, 2.0, 2e-6, 300);
+    let mut generic = fcc(cells, v, skin, true);
+    let mut dense = fcc(cells, v, skin, false);
+    let n = dense.particles.len();
+    assert_eq!(dense.neighbors().pairs.len(), 6 * n, "fcc: 12 partners each");
+    assert_eq!(dense.contact_count(), 6 * n);
+    let e0 = dense.total_energy();
+    pool(1).install(|| {
+        run(&mut generic, steps);
+        run(&mut dense, steps);
+    });
+    let builds = dense.neighbors().builds;
+    assert!(builds >= 3, "the run should rebuild the lists: {builds} builds");
+    assert_eq!(builds, generic.neighbors().builds);
+    let (g, d) = (state(&generic), state(&dense));
+    let (dv, dx) = diff::<3>(&g, &d);
+    // bitwise with the AVX2 kernel; the AVX-512 one takes √δ from a refined estimate (2 ulp),
+    // and δ = rₛ − r amplifies one ulp of a position about 10⁴ times
+    assert!(
+        dv < 1e-9 && dx < 1e-15,
+        "one thread: dense vs generic velocities {dv:e} (relative), positions {dx:e} m"
+    );
+    let err = (dense.total_energy() - e0).abs() / e0;
+    assert!(err < 1e-5, "energy error {err:e}");
+    assert!((dense.kinetic_energy() - generic.kinetic_energy()).abs() <= 1e-9 * e0);
+
+    // the same run on two threads: the chunks' remote forces are summed in another order
+    let mut two = fcc(cells, v, skin, false);
+    pool(2).install(|| run(&mut two, steps));
+    let (dv, dx) = diff::<3>(&d, &state(&two));
+    assert!(
+        dv < 1e-9 && dx < 1e-15,
+        "two threads vs one: velocities {dv:e} (relative), positions {dx:e} m"
+    );
+}
+
+#[test]
+fn dense_kernel_matches_the_generic_loop_in_2d() {
+    let (v, skin, steps) = (2.0, 2e-6, 300);
+    let mut generic = hex2d(40, 40, v, skin, true);
+    let mut dense = hex2d(40, 40, v, skin, false);
+    let n = dense.particles.len();
+    assert_eq!(
+        dense.neighbors().pairs.len(),
+        3 * n,
+        "triangular lattice: 6 partners each"
+    );
+    let e0 = dense.total_energy();
+    pool(1).install(|| {
+        run(&mut generic, steps);
+        run(&mut dense, steps);
+    });
+    assert!(dense.neighbors().builds >= 3);
+    let (dv, dx) = diff::<2>(&state(&generic), &state(&dense));
+    assert!(dv < 1e-9 && dx < 1e-15, "velocities {dv:e}, positions {dx:e} m");
+    let err = (dense.total_energy() - e0).abs() / e0;
+    assert!(err < 1e-5, "energy error {err:e}");
+}
+
+#[test]
+fn large_packings_are_stored_along_a_hilbert_curve() {
+    let s = fcc(11, 0.0, 3e-4, false);
+    let n = s.particles.len();
+    assert!(n >= grainwave_dem::system::SPATIAL_ORDER_MIN_PARTICLES);
+    let slots = s.slots_by_id();
+    let mut seen = vec![false; n];
+    for &k in &slots {
+        assert!(k < n && !seen[k], "slots_by_id is a permutation");
+        seen[k] = true;
+    }
+    assert!(
+        slots.iter().enumerate().any(|(i, &k)| i != k),
+        "the order was applied"
+    );
+    // consecutive slots are neighbours in space: mean step about one spacing (the input
+    // order jumps a whole row every few particles)
+    let p = &s.particles;
+    let l = s.simbox.periodic_lengths();
+    let mean: f64 = (1..n)
+        .map(|k| {
+            (0..3)
+                .map(|c| {
+                    let d = p.pos[c][k] - p.pos[c][k - 1];
+                    let d = d - l[c] * (d / l[c]).round();
+                    d * d
+                })
+                .sum::<f64>()
+                .sqrt()
+        })
+        .sum::<f64>()
+        / (n - 1) as f64;
+    assert!(
+        mean < 1.5 * D_M,
+        "mean distance between consecutive slots {mean:e} m"
+    );
+    // small systems keep the input order
+    let small = fcc(4, 0.0, 3e-4, false);
+    assert!(small.slots_by_id().iter().enumerate().all(|(i, &k)| i == k));
+}
