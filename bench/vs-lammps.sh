@@ -49,7 +49,7 @@ MPIRUN+=(--bind-to none)
 
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
-RAW=$TMP/raw # code threads particle_steps_per_s kinetic_energy_J
+RAW=$TMP/raw # code threads particle_steps_per_s kinetic_energy_J per_cpu_second_per_thread
 
 json_num() { sed -n "s/^ *\"$1\": *\([-0-9.eE+]*\),\{0,1\}$/\1/p" "$2" | head -1; }
 
@@ -57,12 +57,13 @@ run_grainwave() { # threads rep
     local out=$TMP/gw-$1-$2.json
     "$GW" bench packing "$DIR/packing.csv" --steps "$STEPS" --threads "$1" --json >"$out" ||
         die "grainwave failed (threads $1)"
-    local pss ke err rb
+    local pss ke err rb cpu
     pss=$(json_num particle_steps_per_second "$out")
     ke=$(json_num kinetic_energy_j "$out")
     err=$(json_num relative_energy_error "$out")
     rb=$(json_num neighbor_rebuilds "$out")
-    echo "grainwave $1 $pss $ke" >>"$RAW"
+    cpu=$(json_num particle_steps_per_cpu_second_per_thread "$out")
+    echo "grainwave $1 $pss $ke ${cpu:-nan}" >>"$RAW"
     printf '  grainwave  threads %d  rep %d: %.4g particle-steps/s, KE %.10g J, energy error %.2g, %d rebuilds\n' \
         "$1" "$2" "$pss" "$ke" "$err" "$rb" >&2
 }
@@ -81,9 +82,12 @@ run_lammps() { # ranks rep
     read -r t n < <(awk '/^Loop time of/ {print $4, $(NF-1)}' "$out")
     ke=$(awk -v s="$STEPS" '$1 == s && NF == 4 {print $2}' "$out" | tail -1)
     [ -n "$t" ] && [ -n "$ke" ] || die "cannot read LAMMPS's loop time or ke from its output: $(tail -3 "$out")"
-    local pss
+    # "97.5% CPU use with 1 MPI tasks": each rank's CPU time over the wall time
+    local pss pct cpu
+    pct=$(awk '/% CPU use with/ {sub("%", "", $1); print $1}' "$out" | tail -1)
     pss=$(awk -v t="$t" -v n="$n" -v s="$STEPS" 'BEGIN {printf "%.6e", n * s / t}')
-    echo "LAMMPS $1 $pss $ke" >>"$RAW"
+    cpu=$(awk -v p="${pct:-0}" -v x="$pss" 'BEGIN {if (p > 0) printf "%.6e", x * 100 / p; else print "nan"}')
+    echo "LAMMPS $1 $pss $ke $cpu" >>"$RAW"
     printf '  LAMMPS     ranks   %d  rep %d: %.4g particle-steps/s, KE %s J (loop %s s)\n' "$1" "$2" "$pss" "$ke" "$t" >&2
 }
 
@@ -97,30 +101,37 @@ for rep in $(seq 1 "$REPS"); do
     done
 done
 
-stat() { # code threads → "median min max ke"
-    awk -v c="$1" -v t="$2" '$1 == c && $2 == t {print $3, $4}' "$RAW" | sort -g |
-        awk '{v[NR] = $1; k = $2} END {
+stat() { # code threads column → "median min max"
+    awk -v c="$1" -v t="$2" -v k="$3" '$1 == c && $2 == t {print $k}' "$RAW" | sort -g |
+        awk '{v[NR] = $1} END {
             if (NR == 0) exit 1
             m = (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2
-            print m, v[1], v[NR], k }'
+            print m, v[1], v[NR] }'
 }
+last_ke() { awk -v c="$1" -v t="$2" '$1 == c && $2 == t {k = $4} END {print k}' "$RAW"; }
 
 {
     echo
-    echo "| code | threads | particle-steps/s (median of $REPS) | min–max | vs LAMMPS | vs own 1 thread | KE after $STEPS steps [J] |"
-    echo "|---|---|---|---|---|---|---|"
+    echo "| code | threads | particle-steps/s (median of $REPS) | min–max | vs LAMMPS | vs own 1 thread | per CPU-second per thread (median) | vs LAMMPS | KE after $STEPS steps [J] |"
+    echo "|---|---|---|---|---|---|---|---|---|"
     gw1=
     lmp1=
     for t in "${THREADS[@]}"; do
-        read -r lm lmin lmax lke < <(stat LAMMPS "$t")
-        read -r gm gmin gmax gke < <(stat grainwave "$t")
+        read -r lm lmin lmax < <(stat LAMMPS "$t" 3)
+        read -r gm gmin gmax < <(stat grainwave "$t" 3)
+        read -r lc _ _ < <(stat LAMMPS "$t" 5)
+        read -r gc _ _ < <(stat grainwave "$t" 5)
         [ "$t" = 1 ] && gw1=$gm && lmp1=$lm
-        awk -v t="$t" -v lm="$lm" -v lmin="$lmin" -v lmax="$lmax" -v lke="$lke" \
-            -v gm="$gm" -v gmin="$gmin" -v gmax="$gmax" -v gke="$gke" -v g1="$gw1" -v l1="$lmp1" 'BEGIN {
+        awk -v t="$t" -v lm="$lm" -v lmin="$lmin" -v lmax="$lmax" -v lke="$(last_ke LAMMPS "$t")" \
+            -v gm="$gm" -v gmin="$gmin" -v gmax="$gmax" -v gke="$(last_ke grainwave "$t")" -v g1="$gw1" -v l1="$lmp1" \
+            -v lc="$lc" -v gc="$gc" 'BEGIN {
             ls = (l1 != "") ? sprintf("%.2f×", lm / l1) : "–"
             gs = (g1 != "") ? sprintf("%.2f×", gm / g1) : "–"
-            printf "| LAMMPS | %d | %.3g | %.3g–%.3g | 1 | %s | %s |\n", t, lm, lmin, lmax, ls, lke
-            printf "| grainwave | %d | %.3g | %.3g–%.3g | **%.2f×** | %s | %.8g |\n", t, gm, gmin, gmax, gm / lm, gs, gke
+            cr = (lc + 0 > 0 && gc + 0 > 0) ? sprintf("%.2f×", gc / lc) : "–"
+            printf "| LAMMPS | %d | %.3g | %.3g–%.3g | 1 | %s | %.3g | 1 | %s |\n", t, lm, lmin, lmax, ls, lc, lke
+            printf "| grainwave | %d | %.3g | %.3g–%.3g | **%.2f×** | %s | %.3g | %s | %.8g |\n", t, gm, gmin, gmax, gm / lm, gs, gc, cr, gke
         }'
     done
+    echo
+    echo "uptime: $(uptime)"
 } | tee ${RESULTS:+"$RESULTS"}

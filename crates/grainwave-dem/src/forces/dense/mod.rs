@@ -4,8 +4,9 @@
 //! Same physics and the same floating-point operations, in the same order per pair, as
 //! [`super::pair_forces`] (no fused multiply-add, IEEE square root and division), so on one
 //! thread the AVX2 kernel's forces are bitwise those of the generic loop; the AVX-512 kernel
-//! (chosen at run time; `GRAINWAVE_NO_AVX512=1` turns it off) takes √δ as δ/√δ from a refined
-//! reciprocal-square-root estimate (within 2 ulp), so it agrees to round-off. What differs is
+//! (chosen at run time; `GRAINWAVE_NO_AVX512=1` turns it off) takes 1/r and √δ from refined
+//! reciprocal-square-root estimates (within 2 ulp) instead of the divider, so it agrees to
+//! round-off (tests/dense.rs holds both to the generic loop). What differs is
 //! the data layout:
 //!
 //! - positions and radii are packed once per evaluation into 32-byte records `[x, y, z, r]`,
