@@ -101,3 +101,40 @@ d["aic_y3"] = aic_simple(d["aic_x3"])
 d["n_cases"] = np.int64(4)
 np.savez_compressed(os.path.join(OUT, "aic.npz"), **d)
 print("wrote", OUT)
+
+# ---------------------------------------------------------------- PicoScope-like MATLAB v4 export
+# Shaped like PicoScope 6's .mat export (User's Guide 6.1.1.1.2): column vectors A, B
+# (single precision), Tstart, Tinterval, Length (double, seconds). Two sin^2 pulses 120 us
+# long; B arrives DELAY_S after A; sample interval 1.008 us (a 12-bit 5000A at timebase 66);
+# one over-range sample (inf) on B.
+import scipy.io as sio
+dt = 1.008e-6
+n, n_pre = 2500, 500
+tt = (np.arange(n) - n_pre) * dt
+DELAY_S = 253.5e-6
+def pulse(t0, amp):
+    u = (tt - t0) / 120e-6
+    return np.where((u > 0) & (u < 1), amp * np.sin(np.pi * u) ** 2, 0.0)
+A = pulse(-20e-6, 0.8) + 0.002 * rng.standard_normal(n)
+B = pulse(-20e-6 + DELAY_S, 0.3) + 0.002 * rng.standard_normal(n)
+B[n - 10] = np.inf
+sio.savemat(os.path.join(OUT, "picoscope_like.mat"),
+            dict(A=A.astype(np.float32), B=B.astype(np.float32), Tstart=np.float64(tt[0]),
+                 Tinterval=np.float64(dt), Length=np.float64(n)),
+            format="4", oned_as="column")
+print("picoscope_like.mat delay", DELAY_S)
+
+# ---------------------------------------------------------------- fits (scipy.optimize.curve_fit)
+from scipy.optimize import curve_fit
+a = np.exp(rng.uniform(np.log(5.0), np.log(2000.0), 60))
+c0, astar = 180.0, 120.0
+v_cross = c0 * (1 + a / astar) ** (1 / 6) * (1 + 0.03 * rng.standard_normal(a.size))
+v_pow = 95.0 * a ** 0.21 * (1 + 0.03 * rng.standard_normal(a.size))
+d = dict(a=a, v_cross=v_cross, v_pow=v_pow, versions=VERSIONS)
+p, cov = curve_fit(lambda x, k, b: k * x ** b, a, v_pow, p0=[90.0, 0.2])
+d["pow_p"], d["pow_se"] = p, np.sqrt(np.diag(cov))
+p, cov = curve_fit(lambda x, k: k * x ** (1 / 6), a, v_pow, p0=[90.0])
+d["pow6_p"], d["pow6_se"] = p, np.sqrt(np.diag(cov))
+p, cov = curve_fit(lambda x, c, s: c * (1 + x / s) ** (1 / 6), a, v_cross, p0=[170.0, 100.0])
+d["cross_p"], d["cross_se"] = p, np.sqrt(np.diag(cov))
+np.savez_compressed(os.path.join(OUT, "fits.npz"), **d)
