@@ -25,6 +25,7 @@ pub mod material;
 pub mod measure;
 pub mod neighbor;
 pub mod particles;
+pub mod prepare;
 pub mod simbox;
 pub mod species;
 pub mod system;

@@ -6,6 +6,7 @@
 //! - [`dispatch`]: picks the force loops for the laws (chain, generic, frictional).
 
 mod builder;
+mod deform;
 mod dispatch;
 mod step;
 mod timescales;
