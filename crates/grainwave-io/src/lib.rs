@@ -4,6 +4,7 @@
 //! - [`outdir`]: run folders that appear whole, or with a `failure.txt`, never half-written.
 //! - [`provenance`]: version, git commit and host recorded in every summary.
 //! - [`json`]: atomic pretty JSON.
+//! - [`state`]: particle state files (CSV, `.npz`, LAMMPS data), read and written.
 
 // `!(x > 0.0)` is the deliberate NaN-rejecting form of range checks.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -20,6 +21,7 @@ pub mod outdir;
 pub mod plot;
 pub mod provenance;
 pub mod scenario;
+pub mod state;
 pub mod statefile;
 pub mod vtk;
 
