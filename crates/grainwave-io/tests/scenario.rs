@@ -320,6 +320,178 @@ fn paths(v: &toml::Value, prefix: &str, out: &mut BTreeSet<String>) {
     }
 }
 
+/// Every `[prepare]` key (the scenario only loads: nothing runs).
+const FULL_PREPARE: &str = r#"
+[simulation]
+dimension = 2
+seed = 3
+
+[materials.ps4]
+young_modulus = 4e6
+poisson_ratio = 0.45
+density = 1050.0
+
+[[species]]
+name = "small"
+shape = "disk"
+material = "ps4"
+radius = 3e-3
+length = 3e-3
+
+[[species]]
+name = "large"
+shape = "disk"
+material = "ps4"
+radius = 4.2e-3
+length = 3e-3
+
+[box]
+size = [0.2, 0.2]
+periodic = [true, false]
+walls = true
+
+[gravity]
+vector = [0.0, -9.81]
+
+[prepare]
+seed = 7
+
+[prepare.lattice]
+kind = "square"
+species = "large"
+radius = 4.2e-3
+spacing = 0.01
+counts = [4, 2]
+origin = [0.01, 0.01]
+jitter = 1e-4
+
+[prepare.mixture]
+basis = "area"
+count = 30
+lo = [0.0, 0.05]
+hi = [0.2, 0.2]
+gap = 1e-5
+max_attempts = 5000
+
+[[prepare.mixture.components]]
+species = "small"
+radius = 3e-3
+fraction = 0.7
+
+[[prepare.mixture.components]]
+species = "large"
+radius_min = 4e-3
+radius_max = 4.4e-3
+fraction = 0.2
+
+[[prepare.mixture.components]]
+species = "small"
+radius_mean = 3e-3
+radius_std = 1e-4
+fraction = 0.1
+
+[[prepare.steps]]
+kind = "deposit"
+threshold = 1e-6
+damping = 0.1
+max_time = 5.0
+
+[[prepare.steps]]
+kind = "minimize"
+force_tolerance = 1e-4
+max_steps = 100000
+
+[[prepare.steps]]
+kind = "compress"
+pressure = 100.0
+walls = ["box_yhi"]
+tolerance = 0.02
+speed = 0.05
+
+[[prepare.steps]]
+kind = "compress"
+reduced_pressure = 1e-5
+deformation = "x"
+
+[[prepare.steps]]
+kind = "compress"
+packing_fraction = 0.8
+
+[[prepare.steps]]
+kind = "tap"
+taps = 2
+speed = 0.05
+
+[[prepare.steps]]
+kind = "cycle"
+cycles = 2
+strain = 0.01
+
+[[prepare.steps]]
+kind = "cycle"
+cycles = 2
+pressure = 200.0
+low_pressure = 100.0
+walls = ["box_yhi"]
+"#;
+
+#[test]
+fn prepare_keys_are_checked_at_load() {
+    let l = scenario::load_str("p.toml", FULL_PREPARE, &[]).expect("the prepare example loads");
+    let setup = grainwave_io::scenario::packing::to_packing::<2>(&l, std::path::Path::new(".")).unwrap();
+    assert_eq!(setup.builder.particles().len(), 8 + 30);
+    // the same seed gives the same placement; another seed another one
+    let again = grainwave_io::scenario::packing::to_packing::<2>(&l, std::path::Path::new(".")).unwrap();
+    assert_eq!(again.builder.particles().pos, setup.builder.particles().pos);
+    let l2 = scenario::load_str("p.toml", FULL_PREPARE, &["prepare.seed=8".into()]).unwrap();
+    let other = grainwave_io::scenario::packing::to_packing::<2>(&l2, std::path::Path::new(".")).unwrap();
+    assert_ne!(other.builder.particles().pos, setup.builder.particles().pos);
+    let bad = |sets: &[&str], want: &[&str]| {
+        let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+        let e = scenario::load_str("p.toml", FULL_PREPARE, &sets).unwrap_err();
+        let text = format!("{e:?} {e}");
+        for w in want {
+            assert!(text.contains(w), "{sets:?}: `{w}` not in {text}");
+        }
+    };
+    bad(
+        &["prepare.lattice.counts=[40, 2]"],
+        &["prepare.lattice.counts", "outside the box"],
+    );
+    bad(&["prepare.lattice.kind=fcc"], &["prepare.lattice.kind", "2-D"]);
+    bad(&["prepare.mixture.count=3000"], &["prepare.mixture"]);
+    bad(
+        &["prepare.mixture.components.1.radius=4e-3"],
+        &["prepare.mixture.components.1.radius", "one of"],
+    );
+    bad(
+        &["prepare.steps.2.walls=[\"roof\"]"],
+        &["prepare.steps.2.walls", "no wall named \"roof\"", "box_yhi"],
+    );
+    bad(
+        &["prepare.steps.3.deformation=z"],
+        &["prepare.steps.3.deformation", "axis z"],
+    );
+    bad(&["prepare.steps.5.taps=-1"], &["taps", "usize"]);
+    bad(
+        &["prepare.steps.6.strain=0.7"],
+        &["prepare.steps.6.strain", "(0, 0.5)"],
+    );
+    bad(
+        &["prepare.steps.7.low_pressure=300"],
+        &["prepare.steps.7.low_pressure", "below"],
+    );
+    bad(
+        &["prepare.steps.4.pressure=5.0"],
+        &["prepare.steps.4.pressure", "one target"],
+    );
+    bad(&["prepare.steps.0.kind=shake"], &["prepare.steps", "deposit"]);
+    bad(
+        &["prepare.mixture.components.0.species=medium"],
+        &["no species named \"medium\""],
+    );
+}
+
 #[test]
 fn key_table_covers_the_schema() {
     let l = scenario::load_str("full.toml", FULL, &[]).expect("the full example parses");
@@ -358,6 +530,17 @@ fn key_table_covers_the_schema() {
         "",
         &mut found,
     );
+    for variant in [
+        FULL_PREPARE.to_string(),
+        FULL_PREPARE.replace("count = 30", "packing_fraction = 0.1"),
+    ] {
+        let l = scenario::load_str("p.toml", &variant, &[]).expect("the prepare example loads");
+        paths(
+            &toml::Value::Table(l.scenario.to_toml().parse().unwrap()),
+            "",
+            &mut found,
+        );
+    }
     let documented: BTreeSet<String> = keys::KEYS.iter().map(|k| k.key.to_string()).collect();
     let undocumented: Vec<_> = found.difference(&documented).collect();
     assert!(

@@ -164,6 +164,16 @@ impl<const D: usize> SystemBuilder<D> {
         &self.species
     }
 
+    /// The walls added so far, mutable (to carry a prepared system's walls over).
+    pub fn walls_mut(&mut self) -> &mut Vec<Wall<D>> {
+        &mut self.walls
+    }
+
+    /// The box.
+    pub fn simbox_ref(&self) -> &SimBox<D> {
+        &self.simbox
+    }
+
     fn check_particles(&self) -> Result<(), DemError> {
         let p = &self.particles;
         if p.is_empty() {

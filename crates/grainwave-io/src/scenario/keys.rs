@@ -481,7 +481,7 @@ pub const KEYS: &[KeyDoc] = &[
         "particles.file",
         "—",
         "none",
-        "A CSV state file (header row: x, y, z, r, vx, vy, vz, species, fixed; # comments), relative to the scenario."
+        "A state file, relative to the scenario, by extension: .csv (header row x, y, z, r, vx, vy, vz, species, fixed; # comments), .npz (NumPy arrays position, radius, velocity, species, ...) or .data (LAMMPS data, atom_style sphere; type k = the k-th species unless the file names them). Without a [box], the box the file records (e.g. a compressed cell) is used."
     ),
     k!(
         "particles.list.species",
@@ -512,6 +512,235 @@ pub const KEYS: &[KeyDoc] = &[
         "—",
         "false",
         "Explicit particle: held fixed."
+    ),
+    k!(
+        "prepare.seed",
+        "—",
+        "simulation.seed",
+        "Seed of the preparation's random choices (placement, jitter). The same scenario and seed give the same packing at the same thread count."
+    ),
+    k!(
+        "prepare.lattice.kind",
+        "—",
+        "required",
+        "\"chain\" (along x), \"square\", \"hexagonal\" (2-D), \"simple-cubic\", \"fcc\" (3-D)."
+    ),
+    k!(
+        "prepare.lattice.species",
+        "—",
+        "the only species",
+        "Species of the lattice particles."
+    ),
+    k!(
+        "prepare.lattice.radius",
+        "m",
+        "species radius",
+        "Radius of the lattice particles."
+    ),
+    k!(
+        "prepare.lattice.spacing",
+        "m",
+        "2 × radius",
+        "Nearest-neighbour distance, centre to centre (touching by default)."
+    ),
+    k!(
+        "prepare.lattice.counts",
+        "—",
+        "as many as fit",
+        "Repeats per axis (chain: [n, 1(, 1)]; hexagonal: sites per row, rows; fcc: cubic cells of 4 sites). Default: as many as fit in the [box] (walled axes: inside the faces; periodic axes: tiling the period). Sites outside the box are an error."
+    ),
+    k!(
+        "prepare.lattice.origin",
+        "m",
+        "box lo + radius",
+        "Position of the first site (periodic axes: box lo + spacing/2)."
+    ),
+    k!(
+        "prepare.lattice.jitter",
+        "m",
+        "0",
+        "Uniform random displacement of every coordinate within ± jitter."
+    ),
+    k!(
+        "prepare.mixture.basis",
+        "—",
+        "\"number\"",
+        "What the component fractions share: \"number\", \"volume\" (4/3πR³, e.g. 3 mm and 4 mm beads at equal total volume) or \"area\" (covered area πR², e.g. 6 mm disks and 3 mm spheres covering 70/30)."
+    ),
+    k!(
+        "prepare.mixture.count",
+        "—",
+        "required (or packing_fraction)",
+        "Total number of particles."
+    ),
+    k!(
+        "prepare.mixture.packing_fraction",
+        "—",
+        "required (or count)",
+        "Place particles until they cover this fraction of the region (area fraction in 2-D). Random sequential placement jams near 0.55 (2-D) and 0.38 (3-D): compress for denser states."
+    ),
+    k!(
+        "prepare.mixture.lo",
+        "m",
+        "box lo",
+        "Lower corner of the region the particles are placed in."
+    ),
+    k!("prepare.mixture.hi", "m", "box hi", "Upper corner of the region."),
+    k!(
+        "prepare.mixture.gap",
+        "m",
+        "0",
+        "Smallest surface gap between placed particles (and to the faces)."
+    ),
+    k!(
+        "prepare.mixture.max_attempts",
+        "—",
+        "10000",
+        "Tries per particle before the placement fails with a message that the distribution does not fit."
+    ),
+    k!(
+        "prepare.mixture.components.species",
+        "—",
+        "the only species",
+        "Species of a component."
+    ),
+    k!(
+        "prepare.mixture.components.radius",
+        "m",
+        "species radius",
+        "One radius for the component."
+    ),
+    k!(
+        "prepare.mixture.components.radius_min",
+        "m",
+        "none",
+        "Uniform radii: smallest (with radius_max)."
+    ),
+    k!(
+        "prepare.mixture.components.radius_max",
+        "m",
+        "none",
+        "Uniform radii: largest."
+    ),
+    k!(
+        "prepare.mixture.components.radius_mean",
+        "m",
+        "none",
+        "Normal radii, truncated to ±3σ: mean (with radius_std)."
+    ),
+    k!(
+        "prepare.mixture.components.radius_std",
+        "m",
+        "none",
+        "Normal radii: standard deviation."
+    ),
+    k!(
+        "prepare.mixture.components.fraction",
+        "—",
+        "1",
+        "Share of the basis (normalised over the components: 1 and 1 = 50/50)."
+    ),
+    k!(
+        "prepare.steps.kind",
+        "—",
+        "required",
+        "One protocol step, run in order: \"deposit\" (gravity, until at rest), \"minimize\" (FIRE), \"compress\" (to a pressure or packing fraction), \"tap\" (vertical kicks), \"cycle\" (load cycles)."
+    ),
+    k!(
+        "prepare.steps.threshold",
+        "—",
+        "1e-6",
+        "deposit/tap: at rest when KE/N < threshold · m̄·g·d̄."
+    ),
+    k!(
+        "prepare.steps.damping",
+        "—",
+        "0.1 (walls: 0.2)",
+        "deposit/tap/servo walls: Cundall damping α in [0, 1) during the step (not during the run)."
+    ),
+    k!(
+        "prepare.steps.max_time",
+        "s",
+        "10",
+        "deposit/tap/servo walls: give up (with an error) after this simulated time."
+    ),
+    k!(
+        "prepare.steps.pressure",
+        "Pa",
+        "none",
+        "compress: target pressure tr σ/D (σ_aa for a uniaxial deformation; the wall pressure with `walls`). cycle with walls: the loaded pressure."
+    ),
+    k!(
+        "prepare.steps.reduced_pressure",
+        "—",
+        "none",
+        "compress: target pressure as p/E* (E* of the first species), e.g. 1e-6 for a packing just above jamming."
+    ),
+    k!(
+        "prepare.steps.packing_fraction",
+        "—",
+        "none",
+        "compress: target packing fraction (affine only)."
+    ),
+    k!(
+        "prepare.steps.deformation",
+        "—",
+        "\"isotropic\"",
+        "compress/cycle: \"isotropic\" (every periodic or walled axis) or one axis \"x\", \"y\", \"z\" (uniaxial)."
+    ),
+    k!(
+        "prepare.steps.tolerance",
+        "—",
+        "0.01",
+        "compress: relative tolerance on the pressure (and on wall forces)."
+    ),
+    k!(
+        "prepare.steps.force_tolerance",
+        "—",
+        "1e-4",
+        "minimize/compress/cycle: FIRE converges when the largest residual force ≤ force_tolerance × the typical contact force."
+    ),
+    k!(
+        "prepare.steps.max_steps",
+        "—",
+        "2000000",
+        "minimize/compress/cycle: FIRE step limit."
+    ),
+    k!(
+        "prepare.steps.walls",
+        "—",
+        "none",
+        "compress/cycle: names of walls that compress as servos to the pressure (force = pressure × the cell face), instead of an affine rescaling of the box."
+    ),
+    k!(
+        "prepare.steps.taps",
+        "—",
+        "required (tap)",
+        "tap: number of taps; each kicks every free particle against gravity and settles."
+    ),
+    k!(
+        "prepare.steps.speed",
+        "m/s",
+        "required (tap); walls: 0.05",
+        "tap: kick speed. Servo walls: largest wall speed."
+    ),
+    k!(
+        "prepare.steps.cycles",
+        "—",
+        "required (cycle)",
+        "cycle: number of load cycles (the thesis relaxed its packings with about 20)."
+    ),
+    k!(
+        "prepare.steps.strain",
+        "—",
+        "required (affine cycle)",
+        "cycle without walls: volumetric strain ΔV/V of each compression and release, in (0, 0.5)."
+    ),
+    k!(
+        "prepare.steps.low_pressure",
+        "Pa",
+        "required (wall cycle)",
+        "cycle with walls: the unloaded pressure (below `pressure`)."
     ),
 ];
 

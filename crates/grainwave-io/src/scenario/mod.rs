@@ -10,8 +10,10 @@ pub mod keys;
 pub mod locate;
 pub mod overrides;
 pub mod packing;
+pub mod prepare;
 pub mod schema;
 pub mod schema_packing;
+pub mod schema_prepare;
 pub mod values;
 
 pub use error::ScenarioError;
@@ -213,6 +215,7 @@ fn validate_chain(l: &Loaded) -> Result<(), ScenarioError> {
         (!s.walls.is_empty(), "walls"),
         (s.particles.is_some(), "particles"),
         (s.gravity.is_some(), "gravity"),
+        (s.prepare.is_some(), "prepare"),
     ] {
         if present {
             return Err(l.error_at(

@@ -22,6 +22,8 @@ pub struct PackingSetup<const D: usize> {
     pub characteristic_speed_m_s: f64,
     /// where the particles came from
     pub source: String,
+    /// the particles `[prepare.lattice]` / `[prepare.mixture]` placed, when any
+    pub generated: Option<String>,
 }
 
 fn material_named(l: &Loaded, name: &str, key: &str) -> Result<Material, ScenarioError> {
@@ -451,10 +453,16 @@ pub fn to_packing<const D: usize>(l: &Loaded, base_dir: &Path) -> Result<Packing
         } else {
             base_dir.join(file)
         };
-        let t =
-            crate::statefile::read_csv(&path, D).map_err(|e| l.error_at("particles.file", e.to_string()))?;
+        let t = crate::state::read(&path, D).map_err(|e| l.error_at("particles.file", e.to_string()))?;
+        let names: Vec<&str> = s.species.iter().map(|sp| sp.name.as_str()).collect();
         for i in 0..t.len() {
-            let sp = species_index(t.species.get(i).map(|s| s.as_str()), "particles.file")?;
+            let sp = match t
+                .species_index(i, &names)
+                .map_err(|m| l.error_at("particles.file", format!("{}: {m}", path.display())))?
+            {
+                Some(k) => k as u16,
+                None => species_index(None, "particles.file")?,
+            };
             let pos: [f64; D] = std::array::from_fn(|c| t.pos[c][i]);
             let vel: [f64; D] = std::array::from_fn(|c| t.vel[c][i]);
             speed = speed.max(vel.iter().map(|x| x * x).sum::<f64>().sqrt());
@@ -462,6 +470,21 @@ pub fn to_packing<const D: usize>(l: &Loaded, base_dir: &Path) -> Result<Packing
             if t.fixed.get(i).copied().unwrap_or(false) {
                 b.fix_particle(k);
             }
+        }
+        // a state's own box (a compressed packing's cell) when the scenario gives none
+        if s.simbox.is_none()
+            && let Some(sb) = &t.simbox
+        {
+            let lo: [f64; D] = std::array::from_fn(|c| sb.lo[c]);
+            let hi: [f64; D] = std::array::from_fn(|c| sb.hi[c]);
+            let per: [bool; D] = std::array::from_fn(|c| sb.periodic.as_ref().is_some_and(|p| p[c]));
+            let bx = grainwave_dem::SimBox::new(lo, hi, per).map_err(|e| {
+                l.error_at(
+                    "particles.file",
+                    format!("{}: the recorded box: {e}", path.display()),
+                )
+            })?;
+            b.simbox(bx);
         }
         sources.push(format!("{} particles from {}", t.len(), path.display()));
     }
@@ -488,12 +511,18 @@ pub fn to_packing<const D: usize>(l: &Loaded, base_dir: &Path) -> Result<Packing
     if !parts.list.is_empty() {
         sources.push(format!("{} listed particles", parts.list.len()));
     }
+    let generated = super::prepare::generate(l, &mut b, &radius_of)?;
+    if let Some(g) = &generated {
+        sources.push(g.clone());
+    }
     if b.particles().is_empty() {
         return Err(l.error_at(
             "particles",
-            "the scenario has no particles: give [particles] file or list",
+            "the scenario has no particles: give [particles] file or list, or [prepare.lattice] / [prepare.mixture]",
         ));
     }
+    let wall_names: Vec<String> = b.walls_mut().iter().map(|w| w.name.clone()).collect();
+    super::prepare::check_steps(l, &wall_names, D)?;
     let integrator = match s.simulation.integrator {
         IntegratorName::VelocityVerlet => Integrator::VelocityVerlet,
         IntegratorName::Euler => Integrator::Euler,
@@ -504,5 +533,6 @@ pub fn to_packing<const D: usize>(l: &Loaded, base_dir: &Path) -> Result<Packing
         integrator,
         characteristic_speed_m_s: speed,
         source: sources.join(", "),
+        generated,
     })
 }

@@ -52,6 +52,9 @@ pub struct Scenario {
     /// `[particles]`: a state file or explicit particles (2-D/3-D)
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub particles: Option<ParticlesSection>,
+    /// `[prepare]`: generated particles and a preparation protocol (2-D/3-D)
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub prepare: Option<super::schema_prepare::PrepareSection>,
 }
 
 named_choice!(

@@ -12,6 +12,7 @@
 pub mod csv;
 pub mod lammps;
 pub mod npz;
+pub mod system;
 
 use crate::IoError;
 use std::path::Path;
