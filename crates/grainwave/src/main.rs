@@ -24,6 +24,8 @@ struct Cli {
 enum Command {
     /// Simulate a scenario and write its run folder.
     Run(cmd::run::Args),
+    /// Prepare a packing (lattice, mixture, deposition, jamming, tapping, cycles) and write its state.
+    Prepare(cmd::prepare::Args),
     /// Run a grid of scenario variants in parallel.
     Sweep(cmd::sweep::Args),
     /// Time of flight, speed and amplitude of sensor records; fits; live --watch.
@@ -44,6 +46,7 @@ fn main() -> miette::Result<()> {
     let cli = Cli::parse();
     match cli.command {
         Command::Run(a) => cmd::run::run(a),
+        Command::Prepare(a) => cmd::prepare::run(a),
         Command::Sweep(a) => cmd::sweep::run(a),
         Command::Tof(a) => cmd::tof::run(a),
         Command::Segment(a) => cmd::segment::run(a),

@@ -12,6 +12,7 @@
 pub mod csv;
 pub mod lammps;
 pub mod npz;
+pub mod plots;
 pub mod system;
 
 use crate::IoError;

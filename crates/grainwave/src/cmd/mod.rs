@@ -1,5 +1,6 @@
 //! One module per subcommand.
 pub mod bench;
+pub mod prepare;
 pub mod pressure;
 pub mod run;
 pub mod segment;

@@ -10,7 +10,7 @@ use crate::RunError;
 use crate::chain::Options;
 use grainwave_dem::measure::{EnergyMonitor, WallSeries};
 use grainwave_dem::{ContactTimescales, Integrator, System, SystemBuilder};
-use grainwave_io::scenario::{Loaded, packing};
+use grainwave_io::scenario::{Loaded, prepare};
 
 /// Something that watches a run step by step.
 pub trait Observer<const D: usize> {
@@ -54,7 +54,8 @@ pub struct Plan<const D: usize> {
 /// Builds the packing, resolves the automatic step and checks a given one.
 pub fn plan<const D: usize>(loaded: &Loaded, opts: &Options) -> Result<Plan<D>, RunError> {
     let s = &loaded.scenario;
-    let setup = packing::to_packing::<D>(loaded, &loaded.base_dir())?;
+    // [[prepare.steps]] run here, before the wave (grainwave_io::scenario::prepare)
+    let (setup, _prepared) = prepare::prepared_packing::<D>(loaded, &loaded.base_dir())?;
     let mut warnings = Vec::new();
     // time the contacts on a provisional build
     let mut probe = setup.builder.clone();
