@@ -192,7 +192,9 @@ fn bad_input_names_the_key_file_or_line() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("x.csv");
     let fails = |args: &[&str], want: &[&str]| {
-        let o = grainwave(args);
+        let mut args = args.to_vec();
+        args.push("--overwrite");
+        let o = grainwave(&args);
         let t = text(&o);
         assert!(!o.status.success(), "{args:?} succeeded: {t}");
         for w in want {

@@ -201,7 +201,8 @@ pub fn generate<const D: usize>(
                 } else {
                     (bx.lo[c] + r, bx.hi[c] - r)
                 };
-                if bx.lo[c].is_finite() && (s[c] < lo - 1e-12 * spacing || s[c] > hi + 1e-12 * spacing) {
+                let tol = lt.jitter.abs() + 1e-12 * spacing;
+                if bx.lo[c].is_finite() && (s[c] < lo - tol || s[c] > hi + tol) {
                     return Err(l.error_at(
                         "prepare.lattice.counts",
                         format!(
@@ -644,6 +645,17 @@ pub fn run_steps<const D: usize>(
         progress(i, s.kind.name());
         let plan = plan_step(l, i, s, &wall_names, D)?;
         let err = |e: DemError| dem(l, &key, e);
+        if matches!(s.kind, StepKind::Deposit | StepKind::Tap)
+            && grainwave_dem::prepare::deposit::gravity_direction(&sys).is_none()
+        {
+            return Err(l.error_at(
+                &key,
+                format!(
+                    "a {} step needs gravity: give [gravity] vector (e.g. [0.0, -9.81])",
+                    s.kind.name()
+                ),
+            ));
+        }
         let report = match plan {
             Plan::Deposit(o) => {
                 set_timestep(l, &mut sys, v_base, &key)?;
@@ -735,6 +747,7 @@ pub fn builder_of<const D: usize>(setup: &PackingSetup<D>, sys: &System<D>) -> S
     let mut p = sys.particles.clone();
     for c in 0..D {
         p.force[c].iter_mut().for_each(|f| *f = 0.0);
+        p.pos[c].iter_mut().for_each(|x| *x = sys.simbox.wrap(c, *x));
     }
     *b.particles_mut() = p;
     b.simbox(sys.simbox);

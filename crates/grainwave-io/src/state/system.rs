@@ -13,7 +13,10 @@ pub fn table<const D: usize>(sys: &System<D>) -> StateTable {
     let b = &sys.simbox;
     let bound = |v: f64, alt: f64| if v.is_finite() { v } else { alt };
     StateTable {
-        pos: (0..D).map(|c| p.pos[c].clone()).collect(),
+        // periodic axes wrapped into the box, so that every format holds the same numbers
+        pos: (0..D)
+            .map(|c| p.pos[c].iter().map(|&x| b.wrap(c, x)).collect())
+            .collect(),
         vel: (0..D).map(|c| p.vel[c].clone()).collect(),
         radius: p.radius.clone(),
         species: p
