@@ -177,6 +177,8 @@ fn a_deposited_column_comes_to_rest() {
         "--set",
         "box.size=[0.05, 0.1]",
         "--set",
+        "walls.2.point=[0.05, 0.0]",
+        "--set",
         "prepare.steps.1.taps=1",
     ]);
     assert!(o.status.success(), "{}", text(&o));
@@ -185,6 +187,9 @@ fn a_deposited_column_comes_to_rest() {
     assert!(sm["steps"][0]["report"]["kinetic_ratio"].as_f64().unwrap() < 1e-6);
     assert_eq!(sm["steps"][1]["report"].as_array().unwrap().len(), 1);
     assert!(sm["stats"]["wall_contacts"].as_u64().unwrap() > 0);
+    // open at the top: φ of the column itself, a dense 2-D bidisperse packing
+    let phi = sm["stats"]["packing_fraction"].as_f64().unwrap();
+    assert!(phi > 0.6 && phi < 0.9, "φ {phi}");
 }
 
 #[test]
