@@ -14,6 +14,7 @@ pub mod prepare;
 pub mod schema;
 pub mod schema_packing;
 pub mod schema_prepare;
+pub mod schema_waves;
 pub mod values;
 
 pub use error::ScenarioError;
@@ -216,6 +217,9 @@ fn validate_chain(l: &Loaded) -> Result<(), ScenarioError> {
         (s.particles.is_some(), "particles"),
         (s.gravity.is_some(), "gravity"),
         (s.prepare.is_some(), "prepare"),
+        (!s.sensors.is_empty(), "sensors"),
+        (s.front.is_some(), "front"),
+        (s.record.is_some(), "record"),
     ] {
         if present {
             return Err(l.error_at(

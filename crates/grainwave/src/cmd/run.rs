@@ -93,34 +93,21 @@ pub fn run(args: Args) -> miette::Result<()> {
 
 /// `grainwave run` for a 2-D/3-D scenario.
 fn run_packing<const D: usize>(args: &Args, loaded: &scenario::Loaded, opts: &Options) -> miette::Result<()> {
-    use grainwave::packing::{self, Observer, outputs::VtkFrames};
+    use grainwave::packing;
     let plan = packing::plan::<D>(loaded, opts)?;
     if args.check_timestep {
         eprintln!("note: --check-timestep compares wave speeds and applies to chains; ignored");
     }
     let target = args.out.clone().unwrap_or_else(|| default_out(&args.scenario));
     let out = OutDir::create(&target, args.overwrite)?;
-    let s = &loaded.scenario.output;
-    let mut vtk = if s.vtk {
-        Some(VtkFrames::new(
-            out.path(),
-            (plan.steps / s.vtk_frames.max(1) as u64).max(1),
-        )?)
-    } else {
-        None
-    };
-    let mut observers: Vec<&mut dyn Observer<D>> = Vec::new();
-    if let Some(v) = vtk.as_mut() {
-        observers.push(v);
-    }
     let bar = progress_bar(plan.steps, args.quiet);
-    let result = packing::simulate(&plan, &mut observers, &mut |step, _| {
+    let result = packing::experiment::run(loaded, &plan, Some(out.path()), &mut |step, _| {
         bar.set_position(step);
         true
     });
     bar.finish_and_clear();
-    let outcome = match result {
-        Ok(o) => o,
+    let summary = match result {
+        Ok((_, summary)) => summary,
         Err(e) => {
             use miette::Diagnostic;
             let help = e.help().map(|h| format!("\nhelp: {h}")).unwrap_or_default();
@@ -132,12 +119,6 @@ fn run_packing<const D: usize>(args: &Args, loaded: &scenario::Loaded, opts: &Op
             return Err(e.into());
         }
     };
-    let summary = packing::summary::build(&outcome);
-    if let Err(e) = packing::outputs::write(&outcome, &summary, out.path()) {
-        let path = out.fail(&format!("writing the outputs failed: {e}"))?;
-        eprintln!("failure written to {}", path.join("failure.txt").display());
-        return Err(e.into());
-    }
     let path = out.commit()?;
     if !args.quiet {
         println!("grainwave run: {}", summary.description);
@@ -159,6 +140,24 @@ fn run_packing<const D: usize>(args: &Args, loaded: &scenario::Loaded, opts: &Op
                 "  wall {:<12} {:>7}: force {:.4e} N (max {:.4e} N), moved {:.3e} m",
                 w.name, w.kind, w.final_normal_force_n, w.max_normal_force_n, w.displacement_m
             );
+        }
+        if let Some(w) = &summary.wave {
+            match w.speed_m_per_s {
+                Some(v) => println!(
+                    "  front ({}): {v:.5} ± {:.1e} m/s by {} over {:.3e}..{:.3e} m ({} of {} slabs)",
+                    w.quantity,
+                    w.speed_stderr_m_per_s.unwrap_or(0.0),
+                    w.speed_method.unwrap_or(""),
+                    w.window_m[0],
+                    w.window_m[1],
+                    w.slabs_arrived,
+                    w.slabs_in_window
+                ),
+                None => println!("  front: none measured"),
+            }
+        }
+        for r in &summary.records {
+            println!("  record: {r}");
         }
         for w in &summary.warnings {
             println!("  warning: {w}");
