@@ -5,6 +5,7 @@
 //! - [`provenance`]: version, git commit and host recorded in every summary.
 //! - [`json`]: atomic pretty JSON.
 //! - [`benchfile`]: the benchmark packing format (spheres in a cube), as in `../shared/bench/packing/`.
+//! - [`state`]: particle state files (CSV, `.npz`, LAMMPS data), read and written.
 
 // `!(x > 0.0)` is the deliberate NaN-rejecting form of range checks.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -22,6 +23,7 @@ pub mod outdir;
 pub mod plot;
 pub mod provenance;
 pub mod scenario;
+pub mod state;
 pub mod statefile;
 pub mod vtk;
 

@@ -10,8 +10,10 @@ pub mod keys;
 pub mod locate;
 pub mod overrides;
 pub mod packing;
+pub mod prepare;
 pub mod schema;
 pub mod schema_packing;
+pub mod schema_prepare;
 pub mod schema_waves;
 pub mod values;
 
@@ -214,6 +216,7 @@ fn validate_chain(l: &Loaded) -> Result<(), ScenarioError> {
         (!s.walls.is_empty(), "walls"),
         (s.particles.is_some(), "particles"),
         (s.gravity.is_some(), "gravity"),
+        (s.prepare.is_some(), "prepare"),
         (!s.sensors.is_empty(), "sensors"),
         (s.front.is_some(), "front"),
         (s.record.is_some(), "record"),

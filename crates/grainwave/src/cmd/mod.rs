@@ -1,6 +1,7 @@
 //! One module per subcommand.
 pub mod bench;
 pub mod photoelastic;
+pub mod prepare;
 pub mod pressure;
 pub mod run;
 pub mod segment;
