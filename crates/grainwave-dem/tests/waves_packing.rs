@@ -6,7 +6,11 @@ use grainwave_dem::measure::{Sensor, SensorKind, contacts, virial_stress};
 use grainwave_dem::{Material, Shape, SimBox, Species, SystemBuilder};
 
 fn soft() -> Material {
-    Material { young_modulus_pa: 1.4e6, poisson_ratio: 0.4, density_kg_m3: 800.0 }
+    Material {
+        young_modulus_pa: 1.4e6,
+        poisson_ratio: 0.4,
+        density_kg_m3: 800.0,
+    }
 }
 
 const R: f64 = 3e-3;
@@ -19,7 +23,11 @@ fn hex_crystal(nx: usize, ny: usize, velocity: impl Fn(f64) -> f64) -> (SystemBu
     let l = 2.0 * R - D0;
     let (lx, ly) = (nx as f64 * l, ny as f64 * l * 3f64.sqrt() / 2.0);
     let mut b = SystemBuilder::<2>::new();
-    let s = b.add_species(Species { name: "d".into(), shape: Shape::Cylinder { length_m: THICK }, material: soft() });
+    let s = b.add_species(Species {
+        name: "d".into(),
+        shape: Shape::Cylinder { length_m: THICK },
+        material: soft(),
+    });
     for j in 0..ny {
         for i in 0..nx {
             let x = (i as f64 + 0.5 * (j % 2) as f64) * l;
@@ -69,7 +77,11 @@ fn slab_method_measures_the_hexagonal_longitudinal_speed() {
         .unzip();
     assert!(d.len() >= 20, "peaks found in {} slabs", d.len());
     let fit = grainwave_dem::measure::fit::line(&t, &d).unwrap();
-    println!("slab speed {:.4} m/s vs c_L {cl:.4} m/s ({} slabs)", fit.slope, d.len());
+    println!(
+        "slab speed {:.4} m/s vs c_L {cl:.4} m/s ({} slabs)",
+        fit.slope,
+        d.len()
+    );
     assert!((fit.slope / cl - 1.0).abs() < 0.01, "{} vs {cl}", fit.slope);
 }
 
@@ -79,8 +91,16 @@ fn an_accelerometer_record_is_the_sampled_acceleration_history() {
     let mut sys = b.build().unwrap();
     let target = 25u32;
     let rate = 1.0 / (7.3 * sys.dt);
-    let mut sensor =
-        Sensor::new("A", SensorKind::Particle { id: target, axis: [1.0, 0.0] }, rate, &sys).unwrap();
+    let mut sensor = Sensor::new(
+        "A",
+        SensorKind::Particle {
+            id: target,
+            axis: [1.0, 0.0],
+        },
+        rate,
+        &sys,
+    )
+    .unwrap();
     let mut history = vec![(sys.time, sys.particles.force[0][25] / sys.particles.mass[25])];
     sensor.observe(&sys, None);
     for _ in 0..3000 {
@@ -113,7 +133,10 @@ fn virial_stress_of_a_compressed_hexagonal_crystal_is_the_closed_form() {
     let s = virial_stress(&cs, lx * ly * THICK);
     // σ_xx = σ_yy = √3 f0/(ℓ t) with f0 = kδ0 (compressive positive), σ_xy = 0
     let want = 3f64.sqrt() * K * D0 / (l * THICK);
-    println!("σ = {:.6e} {:.6e} {:.3e}, closed form {want:.6e}", s[0][0], s[1][1], s[0][1]);
+    println!(
+        "σ = {:.6e} {:.6e} {:.3e}, closed form {want:.6e}",
+        s[0][0], s[1][1], s[0][1]
+    );
     assert!((s[0][0] / want - 1.0).abs() < 1e-9 && (s[1][1] / want - 1.0).abs() < 1e-9);
     assert!(s[0][1].abs() < 1e-9 * want);
 }

@@ -56,10 +56,15 @@ fn thickness<const D: usize>(sys: &System<D>, i: usize) -> f64 {
 /// All closed contacts of the last force evaluation. The system must record contacts
 /// (`SystemBuilder::record_contacts(true)`); without a record the list is empty.
 pub fn contacts<const D: usize>(sys: &System<D>) -> Vec<Contact> {
-    let Some(rec) = sys.contact_record() else { return Vec::new() };
+    let Some(rec) = sys.contact_record() else {
+        return Vec::new();
+    };
     let p = &sys.particles;
     let lift = |v: [f64; D]| -> [f64; 3] { std::array::from_fn(|c| if c < D { v[c] } else { 0.0 }) };
-    let (l, il) = (sys.simbox.periodic_lengths(), sys.simbox.inverse_periodic_lengths());
+    let (l, il) = (
+        sys.simbox.periodic_lengths(),
+        sys.simbox.inverse_periodic_lengths(),
+    );
     let list = &sys.neighbors().pairs;
     let mut out = Vec::new();
     for i in 0..p.len() {
@@ -92,7 +97,12 @@ pub fn contacts<const D: usize>(sys: &System<D>) -> Vec<Contact> {
     }
     for (w, (wall, wl)) in sys.walls.iter().zip(&sys.neighbors().walls).enumerate() {
         for (q, &i) in wl.i.iter().enumerate() {
-            let delta = rec.wall_overlap.get(w).and_then(|o| o.get(q)).copied().unwrap_or(0.0);
+            let delta = rec
+                .wall_overlap
+                .get(w)
+                .and_then(|o| o.get(q))
+                .copied()
+                .unwrap_or(0.0);
             if !(delta > 0.0) {
                 continue;
             }
@@ -107,7 +117,12 @@ pub fn contacts<const D: usize>(sys: &System<D>) -> Vec<Contact> {
                 point: lift(point),
                 normal: lift(n),
                 fn_n: rec.wall_force[w][q],
-                ft: rec.wall_tangential.get(w).and_then(|t| t.get(q)).copied().unwrap_or([0.0; 3]),
+                ft: rec
+                    .wall_tangential
+                    .get(w)
+                    .and_then(|t| t.get(q))
+                    .copied()
+                    .unwrap_or([0.0; 3]),
                 branch: lift(b),
                 overlap: delta,
                 ri,
@@ -127,7 +142,11 @@ pub fn virial_stress(contacts: &[Contact], volume: f64) -> [[f64; 3]; 3] {
     let mut s = [[0.0; 3]; 3];
     for c in contacts {
         let f = c.force_on_j();
-        let l: [f64; 3] = if c.j < 0 { std::array::from_fn(|k| 0.5 * c.branch[k]) } else { c.branch };
+        let l: [f64; 3] = if c.j < 0 {
+            std::array::from_fn(|k| 0.5 * c.branch[k])
+        } else {
+            c.branch
+        };
         for a in 0..3 {
             for b in 0..3 {
                 s[a][b] += f[a] * l[b] / volume;

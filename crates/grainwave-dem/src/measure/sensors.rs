@@ -83,23 +83,36 @@ pub struct Sensor<const D: usize> {
 
 impl<const D: usize> Sensor<D> {
     /// A sensor on `sys`; region members are chosen now, from the initial positions.
-    pub fn new(name: impl Into<String>, kind: SensorKind<D>, rate_hz: f64, sys: &System<D>) -> Result<Self, crate::DemError> {
+    pub fn new(
+        name: impl Into<String>,
+        kind: SensorKind<D>,
+        rate_hz: f64,
+        sys: &System<D>,
+    ) -> Result<Self, crate::DemError> {
         let name = name.into();
         if !(rate_hz.is_finite() && rate_hz > 0.0) {
-            return Err(crate::DemError::invalid(format!("sensors.{name}.rate"), format!("{rate_hz} Hz; it must be > 0")));
+            return Err(crate::DemError::invalid(
+                format!("sensors.{name}.rate"),
+                format!("{rate_hz} Hz; it must be > 0"),
+            ));
         }
         let p = &sys.particles;
         let lift = |v: [f64; D]| -> [f64; 3] { std::array::from_fn(|c| if c < D { v[c] } else { 0.0 }) };
         let (members, position) = match &kind {
             SensorKind::Particle { id, .. } => {
                 let slot = p.id.iter().position(|x| x == id).ok_or_else(|| {
-                    crate::DemError::invalid(format!("sensors.{name}.particle"), format!("no particle with id {id} (ids 0..{})", p.len()))
+                    crate::DemError::invalid(
+                        format!("sensors.{name}.particle"),
+                        format!("no particle with id {id} (ids 0..{})", p.len()),
+                    )
                 })?;
                 (vec![slot], lift(p.position(slot)))
             }
             SensorKind::Region { center, radius, .. } => {
                 let m: Vec<usize> = (0..p.len())
-                    .filter(|&i| (0..D).map(|c| (p.pos[c][i] - center[c]).powi(2)).sum::<f64>() <= radius * radius)
+                    .filter(|&i| {
+                        (0..D).map(|c| (p.pos[c][i] - center[c]).powi(2)).sum::<f64>() <= radius * radius
+                    })
                     .collect();
                 if m.is_empty() {
                     return Err(crate::DemError::invalid(
@@ -115,9 +128,20 @@ impl<const D: usize> Sensor<D> {
                 })?;
                 (Vec::new(), lift(w.point))
             }
-            SensorKind::Stress { lo, hi, .. } => (Vec::new(), lift(std::array::from_fn(|c| 0.5 * (lo[c] + hi[c])))),
+            SensorKind::Stress { lo, hi, .. } => {
+                (Vec::new(), lift(std::array::from_fn(|c| 0.5 * (lo[c] + hi[c]))))
+            }
         };
-        Ok(Sensor { name, kind, rate_hz, time_s: Vec::new(), values: Vec::new(), position, members, prev: None })
+        Ok(Sensor {
+            name,
+            kind,
+            rate_hz,
+            time_s: Vec::new(),
+            values: Vec::new(),
+            position,
+            members,
+            prev: None,
+        })
     }
 
     /// The sensor's value now.
@@ -125,7 +149,11 @@ impl<const D: usize> Sensor<D> {
         let p = &sys.particles;
         let g = sys.gravity.at(sys.time);
         let accel = |i: usize, axis: &[f64; D]| -> f64 {
-            (0..D).map(|c| (p.force[c][i] * p.inv_mass[i] + if p.inv_mass[i] > 0.0 { g[c] } else { 0.0 }) * axis[c]).sum()
+            (0..D)
+                .map(|c| {
+                    (p.force[c][i] * p.inv_mass[i] + if p.inv_mass[i] > 0.0 { g[c] } else { 0.0 }) * axis[c]
+                })
+                .sum()
         };
         match &self.kind {
             SensorKind::Particle { axis, .. } => accel(self.members[0], axis),
@@ -138,10 +166,18 @@ impl<const D: usize> Sensor<D> {
                 s / m
             }
             SensorKind::WallForce { wall } => sys.walls[*wall].normal_force(),
-            SensorKind::Stress { lo, hi, axis, thickness } => {
+            SensorKind::Stress {
+                lo,
+                hi,
+                axis,
+                thickness,
+            } => {
                 let Some(cs) = contacts else { return f64::NAN };
-                let inside: Vec<Contact> =
-                    cs.iter().filter(|c| (0..D).all(|k| c.point[k] >= lo[k] && c.point[k] <= hi[k])).copied().collect();
+                let inside: Vec<Contact> = cs
+                    .iter()
+                    .filter(|c| (0..D).all(|k| c.point[k] >= lo[k] && c.point[k] <= hi[k]))
+                    .copied()
+                    .collect();
                 let mut vol: f64 = (0..D).map(|k| hi[k] - lo[k]).product();
                 if D == 2 {
                     vol *= thickness;
@@ -149,7 +185,9 @@ impl<const D: usize> Sensor<D> {
                 let s = network::virial_stress(&inside, vol);
                 match axis {
                     None => network::pressure(&s, D),
-                    Some(a) => (0..D).map(|i| (0..D).map(|j| a[i] * s[i][j] * a[j]).sum::<f64>()).sum(),
+                    Some(a) => (0..D)
+                        .map(|i| (0..D).map(|j| a[i] * s[i][j] * a[j]).sum::<f64>())
+                        .sum(),
                 }
             }
         }
@@ -173,7 +211,11 @@ impl<const D: usize> Sensor<D> {
                     if ts > t + 1e-12 * dt_s {
                         break;
                     }
-                    let f = if t > t0 { ((ts - t0) / (t - t0)).clamp(0.0, 1.0) } else { 1.0 };
+                    let f = if t > t0 {
+                        ((ts - t0) / (t - t0)).clamp(0.0, 1.0)
+                    } else {
+                        1.0
+                    };
                     self.time_s.push(ts);
                     self.values.push(v0 + f * (v - v0));
                 }

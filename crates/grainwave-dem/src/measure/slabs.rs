@@ -55,10 +55,16 @@ impl<const D: usize> Slabs<D> {
     /// Starts recording (the first sample is the state now).
     pub fn new(spec: SlabSpec<D>, sys: &System<D>) -> Result<Self, crate::DemError> {
         if spec.count == 0 || !(spec.width_m > 0.0) || !(spec.rate_hz > 0.0) {
-            return Err(crate::DemError::invalid("front", "needs slabs ≥ 1, a width > 0 and a rate > 0"));
+            return Err(crate::DemError::invalid(
+                "front",
+                "needs slabs ≥ 1, a width > 0 and a rate > 0",
+            ));
         }
         if spec.quantity == SlabQuantity::Stress && !(spec.cross_section_m2 > 0.0) {
-            return Err(crate::DemError::invalid("front.quantity", "a stress front needs a [box] (its cross-section sets the slab volume)"));
+            return Err(crate::DemError::invalid(
+                "front.quantity",
+                "a stress front needs a [box] (its cross-section sets the slab volume)",
+            ));
         }
         let mut population = vec![0; spec.count];
         for i in 0..sys.particles.len() {
@@ -66,7 +72,13 @@ impl<const D: usize> Slabs<D> {
                 population[k] += 1;
             }
         }
-        let mut s = Slabs { spec, time_s: Vec::new(), signals: vec![Vec::new(); population.len()], population, next_t: sys.time };
+        let mut s = Slabs {
+            spec,
+            time_s: Vec::new(),
+            signals: vec![Vec::new(); population.len()],
+            population,
+            next_t: sys.time,
+        };
         s.next_t = sys.time;
         Ok(s)
     }
@@ -79,7 +91,9 @@ impl<const D: usize> Slabs<D> {
 
     /// Distance of each slab's centre from the source [m].
     pub fn distances(&self) -> Vec<f64> {
-        (0..self.spec.count).map(|k| self.spec.first_m + (k as f64 + 0.5) * self.spec.width_m).collect()
+        (0..self.spec.count)
+            .map(|k| self.spec.first_m + (k as f64 + 0.5) * self.spec.width_m)
+            .collect()
     }
 
     /// Reads the last step (samples when a sample time has passed).
@@ -116,7 +130,11 @@ impl<const D: usize> Slabs<D> {
                     let pt: [f64; D] = std::array::from_fn(|k| c.point[k]);
                     if let Some(k) = Self::slab_of(&self.spec, &pt) {
                         let f = c.force_on_j();
-                        let l: [f64; 3] = if c.j < 0 { std::array::from_fn(|q| 0.5 * c.branch[q]) } else { c.branch };
+                        let l: [f64; 3] = if c.j < 0 {
+                            std::array::from_fn(|q| 0.5 * c.branch[q])
+                        } else {
+                            c.branch
+                        };
                         let fd: f64 = (0..D).map(|q| f[q] * dir[q]).sum();
                         let ld: f64 = (0..D).map(|q| l[q] * dir[q]).sum();
                         sum[k] += fd * ld / vol;
@@ -167,7 +185,13 @@ pub fn analyse<const D: usize>(slabs: &Slabs<D>, threshold: f64, drop: f64) -> S
             out.peak_value.push(None);
             continue;
         };
-        out.arrival_s.push(Some(crossing_time(t[a - 1], t[a] - t[a - 1], ch[a - 1], ch[a], threshold)));
+        out.arrival_s.push(Some(crossing_time(
+            t[a - 1],
+            t[a] - t[a - 1],
+            ch[a - 1],
+            ch[a],
+            threshold,
+        )));
         let (mut best, mut best_k) = (ch[a], a);
         let mut peak = None;
         for k in a + 1..ch.len() {
