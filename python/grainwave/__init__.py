@@ -50,15 +50,13 @@ def load(source, set=None) -> Scenario:
 
 def run(source, set=None, **kwargs) -> Run:
     """Loads ``source`` (a path, a dict or a :class:`Scenario`), applies the overrides
-    ``set`` (a dict ``{key: value}``) and runs it; ``kwargs`` go to :meth:`Scenario.run`
+    ``set`` (a dict ``{key: value}`` or ``"KEY=VALUE"`` strings, validated together) and
+    runs it; ``kwargs`` go to :meth:`Scenario.run`
     (``progress``, ``out``, ``overwrite``, ``force``)."""
     if isinstance(source, Scenario):
         sc = source.copy()
         if set is not None:
-            if not isinstance(set, dict):
-                raise TypeError("set must be a dict {key: value} when source is a Scenario")
-            for k, v in set.items():
-                sc.set(k, v)
+            sc.update(set)
     else:
         sc = Scenario(source, set=set)
     return sc.run(**kwargs)

@@ -188,6 +188,25 @@ impl PyScenario {
         Ok(slf)
     }
 
+    /// update(mapping) -> Scenario
+    ///
+    /// Overrides several keys at once (`{"chain.count": 40, "measure.window": [10, 30]}`),
+    /// validated together, so keys that depend on each other can change in one step. A bad
+    /// key or value raises `grainwave.ScenarioError` and leaves the scenario unchanged.
+    fn update<'py>(slf: Bound<'py, Self>, mapping: &Bound<'py, PyAny>) -> PyResult<Bound<'py, Self>> {
+        let new = sets_from(Some(mapping))?;
+        let me = slf.get();
+        guard(|| {
+            let mut st = me.state();
+            let mut sets = st.0.clone();
+            sets.extend(new);
+            let loaded = scenario::load_str(&me.name, &me.text, &sets).map_err(errors::scenario)?;
+            *st = (sets, loaded);
+            Ok(())
+        })?;
+        Ok(slf)
+    }
+
     /// copy() -> Scenario: an independent copy (same file, text and overrides).
     fn copy(&self) -> PyResult<Self> {
         Self::build(self.name.clone(), self.text.clone(), self.set_list())
