@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# The test command (README, .ci/run): the Rust tests of the whole workspace, then the Python
+# bindings: a virtual environment (.venv, or $GRAINWAVE_VENV) with maturin, pytest, numpy,
+# scipy, obspy and pims from the package index, the extension built into it
+# (`maturin develop`, dev profile: deps optimised, about a minute), and pytest python/tests.
+#
+#   scripts/test.sh              # everything
+#   scripts/test.sh --rust       # only cargo test --workspace --locked
+#   scripts/test.sh --python     # only the Python part
+#
+# Without python3 the Python part is skipped with a warning, unless GRAINWAVE_REQUIRE_PYTHON=1
+# (CI), where it is an error. A failing pip install always fails the script.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+what="${1:-all}"
+case "$what" in
+  all | --rust | --python) ;;
+  *) echo "usage: scripts/test.sh [--rust | --python]" >&2; exit 2 ;;
+esac
+
+if [ "$what" != --python ]; then
+  echo "== cargo test --workspace --locked"
+  cargo test --workspace --locked
+fi
+[ "$what" = --rust ] && exit 0
+
+echo "== Python bindings"
+PY="${PYTHON:-python3}"
+if ! command -v "$PY" >/dev/null 2>&1; then
+  if [ "${GRAINWAVE_REQUIRE_PYTHON:-0}" = 1 ]; then
+    echo "error: $PY not found, and GRAINWAVE_REQUIRE_PYTHON=1: install Python >= 3.10 (with venv)" >&2
+    exit 1
+  fi
+  echo "warning: $PY not found: the Python tests were NOT run (set PYTHON=/path/to/python3)" >&2
+  exit 0
+fi
+VENV="${GRAINWAVE_VENV:-.venv}"
+if [ ! -x "$VENV/bin/python" ]; then
+  "$PY" -m venv "$VENV" || {
+    echo "error: cannot create the virtual environment $VENV (on Debian/Ubuntu: apt-get install python3-venv)" >&2
+    exit 1
+  }
+fi
+export VIRTUAL_ENV="$PWD/$VENV"
+export PATH="$VIRTUAL_ENV/bin:$PATH"
+if ! python -m pip install --quiet --disable-pip-version-check \
+  "maturin>=1.16,<2" pytest numpy scipy obspy pims; then
+  echo "error: pip could not install maturin/pytest/numpy/scipy/obspy/pims (network? proxy?): the Python tests did not run" >&2
+  exit 1
+fi
+(cd python && maturin develop --locked --quiet)
+# the CLI round-trip tests compare with the command line: cargo test built it
+if [ ! -x target/debug/grainwave ]; then
+  cargo build -p grainwave --locked
+fi
+GRAINWAVE_BIN="$PWD/target/debug/grainwave" python -m pytest -p no:cacheprovider -q python/tests
