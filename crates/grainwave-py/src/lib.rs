@@ -13,6 +13,8 @@
 //! reports. Panics never cross into the interpreter: they become `RuntimeError`.
 // pyo3's generated code for fallible methods trips this lint
 #![allow(clippy::useless_conversion)]
+// library errors carry the scenario text for their snippets; they are cold
+#![allow(clippy::result_large_err)]
 
 pub mod convert;
 pub mod errors;
