@@ -18,12 +18,15 @@ use rayon::prelude::*;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
+/// A chain variant's summary, arrival times [s] and resolved scenario.
+type ChainOut = (Summary, Vec<Option<f64>>, String);
+
 /// One variant's outcome.
 struct Variant {
     index: usize,
     sets: Vec<String>,
     error: Option<String>,
-    chain: Option<(Summary, Vec<Option<f64>>, String)>,
+    chain: Option<ChainOut>,
     packing: Option<serde_json::Value>,
 }
 
@@ -73,13 +76,7 @@ fn run_variant(
     opts: &Options,
     cancel: &AtomicBool,
     keep_resolved: bool,
-) -> Result<
-    (
-        Option<(Summary, Vec<Option<f64>>, String)>,
-        Option<serde_json::Value>,
-    ),
-    String,
-> {
+) -> Result<(Option<ChainOut>, Option<serde_json::Value>), String> {
     let loaded = scenario::load_str(name, text, all).map_err(|e| e.to_string())?;
     let go = &mut |_: u64, _: u64| !cancel.load(Ordering::Relaxed);
     match loaded.scenario.simulation.dimension {

@@ -289,7 +289,11 @@ pub fn bin<'py>(
         return Err(errors::value("n_bins must be at least 1"));
     }
     let edges = edges.unwrap_or_default();
-    if edges.len() == 1 || edges.windows(2).any(|w| !(w[0] < w[1])) {
+    if edges.len() == 1
+        || edges
+            .windows(2)
+            .any(|w| w[0].partial_cmp(&w[1]) != Some(std::cmp::Ordering::Less))
+    {
         return Err(errors::value("edges must be at least two increasing amplitudes"));
     }
     let bins = catch(|| gfit::binning::bin(&a, &v, n_bins, &edges)).map_err(panicked)?;
