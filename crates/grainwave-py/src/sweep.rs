@@ -247,7 +247,11 @@ pub fn sweep_rows<'py>(
                 sets: v.sets.clone(),
                 status: if v.error.is_none() { "ok" } else { "failed" },
                 error: v.error.clone(),
-                summary: v.chain.as_ref().map(|c| c.0.clone()),
+                summary: v
+                    .chain
+                    .as_ref()
+                    .and_then(|c| serde_json::to_value(&c.0).ok())
+                    .or_else(|| v.packing.clone()),
                 arrivals: v.chain.as_ref().map(|c| c.1.clone()).unwrap_or_default(),
             })
             .collect();
@@ -265,7 +269,17 @@ pub fn sweep_rows<'py>(
                             .map_err(|e| e.to_string())?;
                     }
                 }
-                sweep::write(&rows, &parsed, scale, d.path()).map_err(|e| e.to_string())?;
+                sweep::write(
+                    &rows,
+                    &parsed,
+                    &sweep::SpeedPlot {
+                        scale,
+                        against: None,
+                        reference_slopes: Vec::new(),
+                    },
+                    d.path(),
+                )
+                .map_err(|e| e.to_string())?;
                 Ok(())
             })
         });
