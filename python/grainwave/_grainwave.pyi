@@ -80,6 +80,9 @@ class Run:
     @property
     def path(self) -> str | None: ...
     @property
+    def records(self) -> list[str]:
+        """2-D/3-D runs with ``out``: the sensor record files written (records/record_<rate>Hz.npz, .csv); load with grainwave.signal.read_record."""
+    @property
     def timeseries(self) -> dict[str, np.ndarray]:
         """Chains: t_s, x_m, v_m_per_s, f_n (frames × beads), x0_m, radius_m, mass_kg, energies [J]."""
     @property

@@ -117,7 +117,6 @@ fn execute_packing<const D: usize>(
     overwrite: bool,
     wrap: impl FnOnce(packing::Outcome<D>, PackingSummary) -> Kind,
 ) -> PyResult<PyRun> {
-    use packing::{Observer, outputs::VtkFrames};
     let plan = guard(|| packing::plan::<D>(loaded, &opts).map_err(errors::run))?;
     let mut rep = Reporter::new(py, progress, plan.steps, "steps")?;
     let outdir = out
@@ -125,35 +124,29 @@ fn execute_packing<const D: usize>(
         .map(|p| OutDir::create(p, overwrite))
         .transpose()
         .map_err(errors::io)?;
-    let s = &loaded.scenario.output;
-    let mut vtk = match (&outdir, s.vtk) {
-        (Some(d), true) => Some(
-            VtkFrames::new(d.path(), (plan.steps / s.vtk_frames.max(1) as u64).max(1))
-                .map_err(errors::run)?,
-        ),
-        _ => None,
-    };
+    // the experiment of `grainwave run`: sensors, front slabs, ParaView frames, force
+    // network and every output file (streamed into the staging folder of `outdir`)
+    let dir = outdir.as_ref().map(|d| d.path().to_path_buf());
     let result = py.detach(|| {
-        catch(|| {
-            let mut observers: Vec<&mut dyn Observer<D>> = Vec::new();
-            if let Some(v) = vtk.as_mut() {
-                observers.push(v);
-            }
-            packing::simulate(&plan, &mut observers, &mut |s, n| rep.tick(s, n))
-        })
+        catch(|| packing::experiment::run::<D>(loaded, &plan, dir.as_deref(), &mut |s, n| rep.tick(s, n)))
     });
     rep.finish();
-    let outcome = match result {
-        Err(p) => return Err(panicked(p)),
+    let (outcome, summary) = match result {
+        Err(p) => {
+            if let Some(d) = outdir {
+                let _ = d.fail(&format!(
+                    "grainwave run {} (from Python) panicked: {p}",
+                    loaded.name
+                ));
+            }
+            return Err(panicked(p));
+        }
         Ok(Err(e)) => return Err(failed(e, &mut rep, outdir, &loaded.name)),
-        Ok(Ok(o)) => o,
+        Ok(Ok(r)) => r,
     };
-    let summary = packing::summary::build(&outcome);
     let path = match outdir {
         None => None,
-        Some(d) => {
-            Some(py.detach(|| write_folder(d, |dir| packing::outputs::write(&outcome, &summary, dir)))?)
-        }
+        Some(d) => Some(d.commit().map_err(errors::io)?),
     };
     Ok(PyRun {
         kind: wrap(outcome, summary),
@@ -261,6 +254,21 @@ impl PyRun {
     #[getter]
     fn path(&self) -> Option<String> {
         self.path.as_ref().map(|p| p.display().to_string())
+    }
+
+    /// 2-D/3-D runs with `run(out=...)`: the sensor records written (`[[sensors]]`), as
+    /// paths in the run folder (`records/record_<rate>Hz.npz`, and `.csv` unless
+    /// `record.csv = false`); load them with `grainwave.signal.read_record`. Empty for
+    /// chains, runs without sensors, and runs without `out`.
+    #[getter]
+    fn records(&self) -> Vec<String> {
+        let (Some(dir), Kind::P2(_, s) | Kind::P3(_, s)) = (&self.path, &self.kind) else {
+            return Vec::new();
+        };
+        s.records
+            .iter()
+            .map(|r| dir.join(r).display().to_string())
+            .collect()
     }
 
     /// Chains: the sampled time series, with the keys of `timeseries.npz`: `t_s` (frames,),
