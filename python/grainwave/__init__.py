@@ -6,6 +6,8 @@
   sensor records, time of flight and speed-against-amplitude fits (``grainwave tof``).
 - :mod:`grainwave.video`: Phantom CINE files and image sequences as sequences of NumPy
   frames, ROI sums and wave fronts (``grainwave video``).
+- :mod:`grainwave.photoelastic`: force-network frames rendered through the polariscope as
+  NumPy images (``grainwave photoelastic render``).
 
 Units are SI and are in the names (``_s``, ``_m``, ``_n``, ``_j``, ``_m_per_s``, ``_hz``).
 Bad input raises ordinary Python exceptions (``ValueError``, ``FileNotFoundError``,
@@ -24,7 +26,7 @@ from ._grainwave import (
     __version__,
 )
 from ._sweep import SweepResult, sweep
-from . import signal, video
+from . import photoelastic, signal, video
 
 __all__ = [
     "__version__",
@@ -38,6 +40,7 @@ __all__ = [
     "ConfigError",
     "SimulationError",
     "RunInterrupted",
+    "photoelastic",
     "signal",
     "video",
 ]

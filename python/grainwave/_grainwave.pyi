@@ -265,3 +265,21 @@ def open_video(
     trigger_frame: int | None = None,
     pixel_pitch_m: float | None = None,
 ) -> Video: ...
+
+def render_network(
+    network: PathLike,
+    frame: int = 0,
+    *,
+    fringe_value: float,
+    wavelength_m: float = 550e-9,
+    polariscope: str = "dark",
+    polariser_angle_deg: float = 0.0,
+    light: str = "mono",
+    i0: float = 1.0,
+    width: int = 512,
+    height: int | None = None,
+    view_m: tuple[float, float, float, float] | None = None,
+    margin: float = 0.02,
+    supersample: int = 1,
+) -> tuple[FloatArray, dict[str, Any]]:
+    """A force-network frame through the polariscope: image (h × w, or h × w × 3 RGB; row 0 on top) and info (time_s, pixel_m, x_left_m, y_top_m, scene counts). fringe_value f_σ [N/m per fringe] at wavelength_m [m]."""

@@ -13,7 +13,7 @@ R = 1e-3
 COLS, ROWS = 3, 24
 
 
-def lattice(tmp_path, extra=""):
+def lattice(tmp_path, extra="", output=""):
     """Glass disks on a square lattice, touching, pushed from below by a piston at 0.1 m/s."""
     rows = ["x,y,r"] + [
         f"{(2 * c + 1) * R},{(2 * k + 1) * R},{R}" for k in range(ROWS) for c in range(COLS)
@@ -55,6 +55,7 @@ file = "lattice.csv"
 [output]
 vtk = false
 plots = false
+{output}
 
 [[sensors]]
 name = "top"
@@ -141,3 +142,47 @@ def test_packing_run_matches_the_command_line(cli, tmp_path):
     ra = grainwave.signal.read_record(tmp_path / "cli" / a["records"][0])
     rb = grainwave.signal.read_record(tmp_path / "py" / b["records"][0])
     np.testing.assert_array_equal(np.asarray(ra.t_s), np.asarray(rb.t_s))
+
+
+def test_render_network_gives_a_polariscope_image_of_a_frame(tmp_path):
+    sc = grainwave.Scenario(lattice(tmp_path, output="network = true\nvtk_frames = 25"))
+    run = sc.run(out=tmp_path / "run", progress=False)
+    net = tmp_path / "run" / "network"
+    # frames every 10 µs: at 10 µs the front is in the columns, by 40 µs it has gone
+    img, info = grainwave.photoelastic.render_network(net, 1, fringe_value=1e3, width=60)
+    assert img.dtype == np.float64 and img.ndim == 2 and img.shape[1] == 60
+    # the view: the particles (6 mm × 48 mm) plus 2 % of the longer side on each side
+    assert img.shape[0] == pytest.approx(60 * (48.0 * 1.04) / (6.0 + 0.04 * 48.0), abs=2)
+    assert info["particles"] == COLS * ROWS and info["contact_forces"] > 0
+    assert info["time_s"] == pytest.approx(run.summary["duration_s"] / 25, rel=0.01)
+    assert np.all(np.isfinite(img)) and img.min() >= 0.0 and img.max() <= 1.0 + 1e-12
+    # dark field: black outside the disks and in the unloaded ones, light in the loaded
+    assert img[:, 0].max() == 0.0 and img.max() > 0.1
+    # at t = 0 the disks touch without force: the whole dark-field image is black
+    rest, info0 = grainwave.photoelastic.render_network(net, 0, fringe_value=1e3, width=60)
+    assert info0["time_s"] == 0.0 and rest.shape == img.shape and rest.max() < 1e-9
+    rgb, _ = grainwave.photoelastic.render_network(
+        net, 1, fringe_value=1e3, width=60, light="white-rgb", polariscope="bright"
+    )
+    assert rgb.shape == img.shape + (3,) and rgb[:, 0].min() > 0.5  # bright field outside
+    with pytest.raises(IndexError, match="out of range"):
+        grainwave.photoelastic.render_network(net, 99, fringe_value=1e3)
+    with pytest.raises(ValueError, match="polariscope"):
+        grainwave.photoelastic.render_network(net, fringe_value=1e3, polariscope="crossed")
+    with pytest.raises(ValueError, match="fringe_value"):
+        grainwave.photoelastic.render_network(net, fringe_value=-1.0)
+    with pytest.raises(FileNotFoundError):
+        grainwave.photoelastic.render_network(tmp_path / "nothing", fringe_value=1e3)
+
+
+def test_render_network_matches_the_command_line(cli, tmp_path):
+    iio = pytest.importorskip("imageio.v3")
+    sc = grainwave.Scenario(lattice(tmp_path, output="network = true\nvtk_frames = 25"))
+    sc.run(out=tmp_path / "run", progress=False)
+    net = tmp_path / "run" / "network"
+    cli("photoelastic", "render", "--network", net, "--fringe-value", "1e3", "--width", "60",
+        "--frames", "1..2", "--bit-depth", "16", "--out", tmp_path / "pe")
+    png = iio.imread(tmp_path / "pe" / "frames" / "frame_00001.png").astype(float) / 65535
+    img, _ = grainwave.photoelastic.render_network(net, 1, fringe_value=1e3, width=60)
+    assert png.shape == img.shape
+    np.testing.assert_allclose(img, png, atol=1.0 / 65535)  # the PNG's 16-bit rounding

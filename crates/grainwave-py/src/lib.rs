@@ -18,6 +18,7 @@
 
 pub mod convert;
 pub mod errors;
+pub mod photoelastic;
 pub mod progress;
 pub mod record;
 pub mod run;
@@ -57,6 +58,9 @@ mod _grainwave {
 
     #[pymodule_export]
     use crate::video::{PyVideo, open_video};
+
+    #[pymodule_export]
+    use crate::photoelastic::render_network;
 
     #[pymodule_init]
     fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {
