@@ -3,6 +3,9 @@ from __future__ import annotations
 
 import json
 import os
+import signal
+import threading
+import time
 
 import numpy as np
 import pytest
@@ -118,6 +121,35 @@ def test_packing_run_stopped_by_the_callback_leaves_no_folder(tmp_path):
     with pytest.raises(grainwave.RunInterrupted, match="returned False"):
         sc.run(out=tmp_path / "run", progress=stop)
     assert not (tmp_path / "run").exists()
+
+
+def test_ctrl_c_interrupts_a_packing_run_without_writing_and_other_threads_run(tmp_path):
+    sc = grainwave.Scenario(lattice(tmp_path), set={"simulation.duration": 10.0})
+    ticks = []
+    stop = threading.Event()
+
+    def other():
+        while not stop.is_set():
+            ticks.append(time.monotonic())
+            time.sleep(0.005)
+
+    th = threading.Thread(target=other)
+    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+    out = tmp_path / "interrupted"
+    t0 = time.monotonic()
+    th.start()
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            sc.run(progress=False, out=out)
+    finally:
+        timer.cancel()
+        stop.set()
+        th.join()
+    assert time.monotonic() - t0 < 30
+    assert not out.exists()
+    # the GIL was released: the other thread kept ticking during the run
+    assert len([t for t in ticks if t0 + 0.1 < t < t0 + 0.45]) >= 3
 
 
 def test_packing_run_matches_the_command_line(cli, tmp_path):
