@@ -439,3 +439,43 @@ vtk = false
         "network {from_csv} Pa, sensor {sensor} Pa"
     );
 }
+
+#[test]
+fn bad_wave_keys_name_the_key_and_what_is_valid() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cases: [(&str, &[&str]); 5] = [
+        (
+            "\n[[sensors]]\nname = \"f\"\nkind = \"wall_force\"\nwall = \"lid\"\n",
+            &["sensors.0.wall", "no wall named \"lid\"", "piston"],
+        ),
+        (
+            "\n[[sensors]]\nname = \"a\"\nkind = \"accelerometer\"\n",
+            &["sensors.0", "needs `particle`"],
+        ),
+        (
+            "\n[[sensors]]\nname = \"s\"\nkind = \"stress\"\nlo = [0.0, 0.0]\nhi = [0.0, 1.0]\n",
+            &["sensors.0.hi", "exceed lo"],
+        ),
+        (
+            "\n[front]\nwall = \"piston\"\norigin = [0.0, 0.0]\n",
+            &["front.wall", "`wall` or as `origin`"],
+        ),
+        (
+            "\n[[sensors]]\nname = \"a\"\nkind = \"accelerometer\"\nparticle = 0\n\n[record]\ntrigger_channel = \"b\"\n",
+            &["record.trigger_channel", "no sensor \"b\""],
+        ),
+    ];
+    for (k, (extra, want)) in cases.iter().enumerate() {
+        let dir = tmp.path().join(k.to_string());
+        std::fs::create_dir_all(&dir).unwrap();
+        let sc = lattice_scenario(&dir, extra);
+        let out = dir.join("run");
+        let o = grainwave(&["run", sc.to_str().unwrap(), "--out", out.to_str().unwrap(), "-q"]);
+        let t = text(&o);
+        assert!(!o.status.success(), "case {k} ran: {t}");
+        for w in want.iter() {
+            assert!(t.contains(w), "case {k}: `{w}` missing from\n{t}");
+        }
+        assert!(!out.join("summary.json").exists(), "case {k} wrote a summary");
+    }
+}

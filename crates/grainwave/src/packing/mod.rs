@@ -4,8 +4,11 @@
 //! [`outputs::write`] report it.
 
 pub mod experiment;
+pub mod front;
+pub mod network;
 pub mod outputs;
 pub mod summary;
+pub mod wave_outputs;
 pub mod waves;
 
 use crate::RunError;
