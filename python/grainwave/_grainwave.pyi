@@ -283,3 +283,66 @@ def render_network(
     supersample: int = 1,
 ) -> tuple[FloatArray, dict[str, Any]]:
     """A force-network frame through the polariscope: image (h × w, or h × w × 3 RGB; row 0 on top) and info (time_s, pixel_m, x_left_m, y_top_m, scene counts). fringe_value f_σ [N/m per fringe] at wavelength_m [m]."""
+
+def render_disk(
+    contacts: Sequence[Sequence[float]] | npt.ArrayLike | None = None,
+    *,
+    radius_m: float,
+    thickness_m: float,
+    fringe_value: float,
+    load_n: float | None = None,
+    wavelength_m: float = 550e-9,
+    polariscope: str = "dark",
+    polariser_angle_deg: float = 0.0,
+    light: str = "mono",
+    i0: float = 1.0,
+    pixels: int = 256,
+    pixel_m: float | None = None,
+    field: float = 1.1,
+    supersample: int = 2,
+    noise: float = 0.0,
+    seed: int = 1,
+) -> tuple[FloatArray, dict[str, Any]]:
+    """One loaded disk through the polariscope (``grainwave photoelastic disk``).
+
+    Load: ``load_n`` (diametric load P [N], top and bottom) or ``contacts``, rows
+    (angle_deg, force_n[, alpha_deg]): rim angle [deg] CCW from +x, magnitude [N],
+    inclination to the inward normal [deg]. ``radius_m``/``thickness_m``: R, L [m];
+    ``fringe_value`` f_σ [N/m per fringe] at ``wavelength_m`` [m]. Image ``pixels`` ×
+    ``pixels`` of pixel size ``pixel_m`` [m] (else side ``field``·2R); ``noise`` σ in units
+    of ``i0``. Returns (image, info): info has pixel_m, x_left_m, y_top_m, centre_px,
+    radius_px (the inputs of :func:`invert`), contacts (arrays), imbalance, balanced,
+    fringe_value_n_per_m, centre_fringe_order. Unbalanced contacts warn (UserWarning).
+    """
+
+def invert(
+    image: npt.ArrayLike,
+    *,
+    centre_px: tuple[float, float],
+    radius_px: float,
+    pixel_m: float,
+    thickness_m: float,
+    fringe_value: float,
+    contact_angles_deg: Sequence[float] | None = None,
+    contact_points_px: Sequence[tuple[float, float]] | None = None,
+    rim_tolerance: float = 0.05,
+    wavelength_m: float = 550e-9,
+    polariscope: str = "dark",
+    polariser_angle_deg: float = 0.0,
+    light: str = "mono",
+    i0: float = 1.0,
+    balance: str = "exact",
+    balance_weight: float = 1.0,
+    mask: float = 0.96,
+    supersample: int = 1,
+) -> dict[str, Any]:
+    """Contact forces of one disk from its image (``grainwave photoelastic invert``).
+
+    ``image``: (h, w) gray or (h, w, 3) RGB, in units of ``i0``. ``centre_px`` (x, y) and
+    ``radius_px`` in pixels from the top-left corner; ``pixel_m`` [m]; ``thickness_m`` L [m];
+    contacts by rim angle [deg] (CCW from +x, y up) or by points [px] on the rim within
+    ``rim_tolerance``·R. ``balance`` "exact" | "penalty" | "free". Returns a dict: contacts
+    (arrays angle_deg, normal_n, tangential_n, magnitude_n [N], alpha_deg and 1σ sigma_*),
+    rms_residual, residual_sigma, converged, termination, evaluations, starts, pixels, rows,
+    parameters, force_unit_n [N], imbalance, covariance_n2 [N²], well_determined, fit (image).
+    """

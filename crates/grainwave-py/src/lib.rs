@@ -60,7 +60,7 @@ mod _grainwave {
     use crate::video::{PyVideo, open_video};
 
     #[pymodule_export]
-    use crate::photoelastic::render_network;
+    use crate::photoelastic::{invert, render_disk, render_network};
 
     #[pymodule_init]
     fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {
