@@ -173,3 +173,32 @@ def test_invert_rejects_bad_input():
     with pytest.raises(ValueError, match="at least one contact"):
         pe.invert(img, contact_angles_deg=[], **s)
     assert grainwave.photoelastic.BALANCES == ("exact", "penalty", "free")
+
+
+def test_render_disk_and_invert_match_the_command_line(cli, tmp_path):
+    iio = pytest.importorskip("imageio.v3")
+    contacts = [(math.degrees(b), math.hypot(fn, ft), math.degrees(math.atan2(ft, fn)))
+                for b, fn, ft in three_contacts()]
+    angles = [c[0] for c in contacts]
+    args = ["--radius", R, "--thickness", L, "--fringe-value", F_SIGMA, "--wavelength", LAMBDA,
+            "--pixels", PIXELS, "--field", FIELD]
+    cli("photoelastic", "disk", *[a for c in contacts for a in ("--contact", ",".join(map(repr, c)))],
+        *args, "--bit-depth", "16", "--out", tmp_path / "disk")
+    png = iio.imread(tmp_path / "disk" / "disk.png").astype(float) / 65535
+    img, info = pe.render_disk(contacts, radius_m=R, thickness_m=L, pixels=PIXELS, field=FIELD,
+                               **OPTICS)
+    assert png.shape == img.shape
+    np.testing.assert_allclose(img, png, atol=1.0 / 65535)  # the PNG's 16-bit rounding
+    # invert the CLI's PNG both ways: the same forces
+    (cx, cy), rpx = info["centre_px"], info["radius_px"]
+    cli("photoelastic", "invert", "--image", tmp_path / "disk" / "disk.png",
+        "--centre-px", f"{cx},{cy}", "--radius-px", rpx, "--pixel-size", info["pixel_m"],
+        "--thickness", L, "--contacts", ",".join(map(repr, angles)), "--fringe-value", F_SIGMA,
+        "--wavelength", LAMBDA, "--out", tmp_path / "inv")
+    rows = np.genfromtxt(tmp_path / "inv" / "forces.csv", delimiter=",", names=True)
+    inv = pe.invert(png, contact_angles_deg=angles, **setup_of(info))
+    np.testing.assert_allclose(inv["contacts"]["normal_n"], rows["normal_n"], rtol=1e-6)
+    np.testing.assert_allclose(inv["contacts"]["tangential_n"], rows["tangential_n"],
+                               rtol=1e-6, atol=1e-9)
+    np.testing.assert_allclose(inv["contacts"]["magnitude_n"], [c[1] for c in contacts],
+                               rtol=0.03)
