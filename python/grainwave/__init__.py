@@ -6,8 +6,9 @@
   sensor records, time of flight and speed-against-amplitude fits (``grainwave tof``).
 - :mod:`grainwave.video`: Phantom CINE files and image sequences as sequences of NumPy
   frames, ROI sums and wave fronts (``grainwave video``).
-- :mod:`grainwave.photoelastic`: force-network frames rendered through the polariscope as
-  NumPy images (``grainwave photoelastic render``).
+- :mod:`grainwave.photoelastic`: one loaded disk or a force-network frame rendered through
+  the polariscope as NumPy images, and contact forces inverted from a disk's image
+  (``grainwave photoelastic disk/render/invert``).
 
 Units are SI and are in the names (``_s``, ``_m``, ``_n``, ``_j``, ``_m_per_s``, ``_hz``).
 Bad input raises ordinary Python exceptions (``ValueError``, ``FileNotFoundError``,
