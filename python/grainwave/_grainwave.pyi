@@ -310,7 +310,8 @@ def render_disk(
     inclination to the inward normal [deg]. ``radius_m``/``thickness_m``: R, L [m];
     ``fringe_value`` f_σ [N/m per fringe] at ``wavelength_m`` [m]. Image ``pixels`` ×
     ``pixels`` of pixel size ``pixel_m`` [m] (else side ``field``·2R); ``noise`` σ in units
-    of ``i0``; pass the same ``supersample`` to :func:`invert`. Returns (image, info): info has pixel_m, x_left_m, y_top_m, centre_px,
+    of ``i0``; pass the same ``supersample`` to :func:`invert`. Returns (image, info): info
+    has pixel_m, x_left_m, y_top_m, centre_px,
     radius_px (the inputs of :func:`invert`), contacts (arrays), imbalance, balanced,
     fringe_value_n_per_m, centre_fringe_order. Unbalanced contacts warn (UserWarning).
     """

@@ -265,7 +265,7 @@ fn image_to_py<'py>(py: Python<'py>, img: Image) -> PyResult<Bound<'py, PyAny>> 
 /// counter-clockwise tangent). `radius_m`, `thickness_m`: disk radius R and thickness L [m].
 /// Optics as `render_network`. The image is `pixels` × `pixels`, centred on the disk, of
 /// pixel size `pixel_m` [m], else of side `field`·2R. `noise`: Gaussian σ in units of `i0`
-/// (seeded by `seed`). Returns the float64 image (row 0 on top, +y up; h × w × 3 for
+/// (seeded by `seed`); give `invert` the same `supersample`. Returns the float64 image (row 0 on top, +y up; h × w × 3 for
 /// "white-rgb") and a dict: `pixel_m`, `x_left_m`, `y_top_m`, `centre_px` (x, y: the disk
 /// centre in pixels from the top-left corner, the convention of `invert`), `radius_px`,
 /// `contacts` (arrays angle_deg, normal_n, tangential_n, magnitude_n, alpha_deg),
