@@ -471,11 +471,13 @@ fn bad_wave_keys_name_the_key_and_what_is_valid() {
         let sc = lattice_scenario(&dir, extra);
         let out = dir.join("run");
         let o = grainwave(&["run", sc.to_str().unwrap(), "--out", out.to_str().unwrap(), "-q"]);
-        let t = text(&o);
+        // miette wraps long messages: compare on the words
+        let t: String = text(&o).replace(['│', '\n'], " ");
+        let t = t.split_whitespace().collect::<Vec<_>>().join(" ");
         assert!(!o.status.success(), "case {k} ran: {t}");
         for w in want.iter() {
             assert!(t.contains(w), "case {k}: `{w}` missing from\n{t}");
         }
-        assert!(!out.join("summary.json").exists(), "case {k} wrote a summary");
+        assert!(!out.exists(), "case {k} made an output folder");
     }
 }

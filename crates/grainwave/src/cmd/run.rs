@@ -98,6 +98,7 @@ fn run_packing<const D: usize>(args: &Args, loaded: &scenario::Loaded, opts: &Op
     if args.check_timestep {
         eprintln!("note: --check-timestep compares wave speeds and applies to chains; ignored");
     }
+    packing::experiment::check(loaded, &plan)?;
     let target = args.out.clone().unwrap_or_else(|| default_out(&args.scenario));
     let out = OutDir::create(&target, args.overwrite)?;
     let bar = progress_bar(plan.steps, args.quiet);

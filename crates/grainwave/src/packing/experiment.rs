@@ -6,6 +6,18 @@ use super::{Observer, Outcome, Plan, outputs::VtkFrames, waves};
 use crate::RunError;
 use std::path::Path;
 
+/// Checks what [`run`] would build (sensors, front) without running, so a bad key fails
+/// before an output folder exists.
+pub fn check<const D: usize>(
+    loaded: &grainwave_io::scenario::Loaded,
+    plan: &Plan<D>,
+) -> Result<(), RunError> {
+    let sys = super::build(plan)?;
+    waves::build_sensors(loaded, &sys)?;
+    waves::build_front(loaded, &sys, plan.timescales.contact_time())?;
+    Ok(())
+}
+
 /// Runs `plan` (of `loaded`); with `dir`, writes every output there (frames stream into it
 /// during the run); without, only the summary is made. `progress(step, steps)` may return
 /// `false` to interrupt.
