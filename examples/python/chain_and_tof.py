@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""grainwave from Python: a chain run, the thesis's Figs. 3.5 and 3.7 as sweeps, and a
+"""grainwave from Python: a chain run, the thesis's Figs. 3.5, 3.6 and 3.7 as sweeps, and a
 time-of-flight analysis with a fit of speed against amplitude.
 
     pip install ./python matplotlib          # or: cd python && maturin develop
@@ -50,6 +50,20 @@ if plt:
     ax.set(xlabel="gap d [mm]", ylabel="wave speed [m/s]", title="Fig. 3.5: linear cylinders")
     fig.tight_layout()
     fig.savefig(IMG / "fig3_5_gaps.png", dpi=110)
+
+# --- 2b. Fig. 3.6: the same for Hertz spheres (Table 3.1's chain)
+sw = grainwave.sweep(
+    THESIS / "hertz_chain.toml",
+    {"chain.gap": gaps, "simulation.duration": "auto", "measure.window": "auto", "output.plots": False},
+)
+tab = sw.table()
+print("Hertz gap [mm]  speed [m/s]:", *(f"{g*1e3:+.1f} {v:.2f}" for g, v in zip(tab["chain.gap"], tab["speed_m_per_s"])))
+if plt:
+    fig, ax = plt.subplots(figsize=(5, 3.5))
+    ax.plot(tab["chain.gap"] * 1e3, tab["speed_m_per_s"], "o-")
+    ax.set(xlabel="gap d [mm]", ylabel="wave speed [m/s]", title="Fig. 3.6: Hertz spheres")
+    fig.tight_layout()
+    fig.savefig(IMG / "fig3_6_gaps.png", dpi=110)
 
 # --- 3. Fig. 3.7 on a touching Hertz chain: V ∝ v0^(1/5) (Nesterenko)
 v0 = np.logspace(-2, 0, 5)
