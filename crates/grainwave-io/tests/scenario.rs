@@ -276,6 +276,9 @@ kind = "servo"
 target_force = 1.0
 speed = 0.0
 
+[[walls]]
+face = "x_hi"
+
 [gravity]
 vector = [0.0, -9.81]
 
@@ -291,7 +294,7 @@ rolling_omega0 = 2.0
 [particles]
 list = [
   { species = "disk", position = [0.05, 0.05], velocity = [0.0, 0.0], radius = 3e-3, fixed = false },
-  { position = [0.06, 0.05] },
+  { position = [0.06, 0.05], mass = 1e-4 },
 ]
 "#;
 
@@ -434,6 +437,17 @@ cycles = 2
 pressure = 200.0
 low_pressure = 100.0
 walls = ["box_yhi"]
+
+[[prepare.steps]]
+kind = "strain_curve"
+deformation = "x"
+strains = [1e-5, 1e-4]
+
+[[prepare.steps]]
+kind = "strain_curve"
+deformation = "y"
+strain_range = [1e-6, 1e-3]
+points = 4
 "#;
 
 #[test]
@@ -481,6 +495,25 @@ fn prepare_keys_are_checked_at_load() {
     bad(
         &["prepare.steps.7.low_pressure=300"],
         &["prepare.steps.7.low_pressure", "below"],
+    );
+    bad(
+        &["prepare.steps.8.deformation=isotropic"],
+        &[
+            "prepare.steps.8.deformation",
+            "strain_curve step strains one axis",
+        ],
+    );
+    bad(
+        &["prepare.steps.8.strains=[1e-3, 1e-4]"],
+        &["prepare.steps.8.strains", "entry 1", "increase"],
+    );
+    bad(
+        &["prepare.steps.9.strain_range=[1e-3, 1e-6]"],
+        &["prepare.steps.9.strain_range", "first < last"],
+    );
+    bad(
+        &["prepare.steps.9.strains=[1e-3]"],
+        &["prepare.steps.9.strain_range", "not both"],
     );
     bad(
         &["prepare.steps.4.pressure=5.0"],
@@ -593,6 +626,7 @@ rate = 1e6
 threshold = 0.05
 method = "arrival"
 window = [0.0, 0.05]
+stress_strain = "auto"
 "#
     )
     .replace("[simulation]\n", "[output]\nnetwork = true\n\n[simulation]\n");

@@ -276,6 +276,7 @@ pub fn sweep_rows<'py>(
                         scale,
                         against: None,
                         reference_slopes: Vec::new(),
+                        fit_min: None,
                     },
                     d.path(),
                 )

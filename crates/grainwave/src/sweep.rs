@@ -261,6 +261,9 @@ pub struct SpeedPlot {
     pub against: Option<String>,
     /// power-law exponents drawn as reference lines through the data (log scale)
     pub reference_slopes: Vec<f64>,
+    /// fit the power law (and place the reference lines) only over points with x ≥ this
+    /// (e.g. the non-linear regime above a crossover)
+    pub fit_min: Option<f64>,
 }
 
 /// The unit of a summary key from its suffix (`m_per_s` → m/s).
@@ -275,6 +278,22 @@ fn summary_unit(suffix: &str) -> Option<&'static str> {
     })
 }
 
+/// A series' legend label from `KEY=VALUE`: a file's stem for a path, else the whole.
+fn group_label(g: &str) -> String {
+    let v = g.split_once('=').map_or(g, |(_, v)| v);
+    if v.contains('/')
+        || v.contains('\\')
+        || v.rsplit_once('.')
+            .is_some_and(|(_, e)| e.chars().all(|c| c.is_ascii_alphabetic()) && !e.is_empty())
+    {
+        Path::new(v)
+            .file_stem()
+            .map_or(g.to_string(), |s| s.to_string_lossy().to_string())
+    } else {
+        g.to_string()
+    }
+}
+
 /// `0.2` → "1/5", otherwise the decimal.
 fn slope_label(e: f64) -> String {
     (1..=12)
@@ -286,6 +305,12 @@ fn slope_label(e: f64) -> String {
 /// The fitted power law of speed against the first swept key.
 #[derive(Debug, Clone, Serialize)]
 pub struct PowerLaw {
+    /// the series (`KEY=VALUE` of the second swept key), when there are several
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub group: Option<String>,
+    /// the smallest x fitted, when limited
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fit_min: Option<f64>,
     /// the swept key
     pub key: String,
     /// exponent b in V = a·x^b
@@ -380,12 +405,24 @@ pub fn write(rows: &[Row], axes: &[Axis], plot: &SpeedPlot, dir: &Path) -> Resul
                 .find(|k| k.key == first.key)
                 .map_or("—", |k| k.unit),
         };
-        let xlabel = if unit == "—" {
-            x_key.clone()
-        } else {
-            format!("{x_key} [{unit}]")
+        // a summary key reads as words: wave.piston_speed_m_per_s → "piston speed"
+        let x_name = match &plot.against {
+            Some(path) => {
+                let last = path.rsplit('.').next().unwrap_or(path);
+                let stem = ["_m_per_s", "_n", "_m", "_j", "_pa", "_s"]
+                    .iter()
+                    .find_map(|u| last.strip_suffix(u))
+                    .unwrap_or(last);
+                stem.replace('_', " ")
+            }
+            None => x_key.clone(),
         };
-        ax.title(format!("Wave speed against {x_key}"))
+        let xlabel = if unit == "—" {
+            x_name.clone()
+        } else {
+            format!("{x_name} [{unit}]")
+        };
+        ax.title(format!("Wave speed against {x_name}"))
             .x_label(xlabel)
             .y_label("wave speed [m/s]");
         if scale == Scale::Log {
@@ -410,8 +447,14 @@ pub fn write(rows: &[Row], axes: &[Axis], plot: &SpeedPlot, dir: &Path) -> Resul
                 continue;
             }
             let (x, y): (Vec<f64>, Vec<f64>) = pts.iter().map(|p| (p.0, p.1)).unzip();
-            let label = g.clone().unwrap_or_else(|| "simulation".into());
-            ax.scatter(&x, &y).label(label.clone()).marker(Marker::cycle(gi));
+            let label = g
+                .as_deref()
+                .map(group_label)
+                .unwrap_or_else(|| "simulation".into());
+            ax.scatter(&x, &y)
+                .label(label.clone())
+                .marker(Marker::cycle(gi))
+                .color(Color::cycle(gi));
             // each theory as its own dashed line, broken where it does not apply
             let mut names: Vec<String> = Vec::new();
             for r in &sel {
@@ -438,12 +481,23 @@ pub fn write(rows: &[Row], axes: &[Axis], plot: &SpeedPlot, dir: &Path) -> Resul
                     .collect();
                 pts_t.sort_by(|a, b| a.0.total_cmp(&b.0));
                 let (tx, ty): (Vec<f64>, Vec<f64>) = pts_t.into_iter().unzip();
+                let what = name.replace('_', " ");
                 ax.scatter(&tx, &ty)
-                    .label(format!("theory: {}", name.replace('_', " ")))
+                    .label(match g {
+                        Some(_) => format!("{label}: {what}"),
+                        None => format!("theory: {what}"),
+                    })
                     .marker(Marker::Cross)
+                    .color(Color::cycle(gi))
                     .with_line()
                     .dashed();
             }
+            let (x, y): (Vec<f64>, Vec<f64>) = x
+                .iter()
+                .zip(&y)
+                .filter(|(xv, _)| plot.fit_min.is_none_or(|m| **xv >= m))
+                .map(|(a, b)| (*a, *b))
+                .unzip();
             if scale == Scale::Log
                 && let Some(f) = fit::power_law(&x, &y)
             {
@@ -454,7 +508,14 @@ pub fn write(rows: &[Row], axes: &[Axis], plot: &SpeedPlot, dir: &Path) -> Resul
                     x.iter().copied().fold(0.0, f64::max),
                 );
                 ax.curve(move |v| a * v.powf(b), x0, x1)
-                    .label(format!("fit: exponent {b:.4} ± {:.4}", f.slope_stderr));
+                    .label(match g {
+                        Some(_) if groups.len() > 1 => {
+                            format!("{label}: fit exponent {b:.3} ± {:.3}", f.slope_stderr)
+                        }
+                        _ => format!("fit: exponent {b:.4} ± {:.4}", f.slope_stderr),
+                    })
+                    .color(Color::cycle(gi))
+                    .dash(grainwave_io::plot::Dash::Dotted);
                 // reference slopes through the fit's geometric centre
                 let (lx, ly) = (
                     x.iter().map(|v| v.ln()).sum::<f64>() / x.len() as f64,
@@ -466,10 +527,12 @@ pub fn write(rows: &[Row], axes: &[Axis], plot: &SpeedPlot, dir: &Path) -> Resul
                         ax.curve(move |v| (c + e * v.ln()).exp(), x0, x1)
                             .label(format!("reference slope {}", slope_label(e)))
                             .dashed()
-                            .color(Color::cycle(k + 3));
+                            .color(Color::cycle(k + groups.len().max(3)));
                     }
                 }
                 fits.push(PowerLaw {
+                    group: g.clone(),
+                    fit_min: plot.fit_min,
                     key: x_key.clone(),
                     exponent: b,
                     exponent_stderr: f.slope_stderr,

@@ -481,3 +481,95 @@ fn bad_wave_keys_name_the_key_and_what_is_valid() {
         assert!(!out.exists(), "case {k} made an output folder");
     }
 }
+
+#[test]
+fn a_sensor_body_of_its_own_mass_records_the_momentum_it_takes() {
+    // an accelerometer is a body several grains wide with its own mass (`particles.list.mass`):
+    // a bead of mass m at v hitting it elastically hands it ΔV = 2mv/(m + M), which is the
+    // integral of the recorded acceleration — with the listed mass, not the species' one
+    let tmp = tempfile::tempdir().unwrap();
+    let (r_bead, r_sensor, v0, mass): (f64, f64, f64, f64) = (1e-3, 5e-3, 0.1, 2e-4);
+    let m = 2500.0 * 4.0 / 3.0 * std::f64::consts::PI * r_bead.powi(3);
+    let sc = tmp.path().join("sensor.toml");
+    let gap = 1e-5;
+    std::fs::write(
+        &sc,
+        format!(
+            r#"
+[simulation]
+dimension = 3
+duration = 3e-4
+
+[materials.glass]
+young_modulus = 63e9
+poisson_ratio = 0.23
+density = 2500.0
+
+[[species]]
+name = "bead"
+shape = "sphere"
+material = "glass"
+radius = {r_bead}
+
+[contact]
+model = "hertz"
+tangential = "none"
+
+[[particles.list]]
+position = [0.0, 0.0, 0.0]
+velocity = [{v0}, 0.0, 0.0]
+
+[[particles.list]]
+position = [{x}, 0.0, 0.0]
+radius = {r_sensor}
+mass = {mass}
+
+[[sensors]]
+name = "body"
+kind = "accelerometer"
+particle = 1
+axis = [1.0, 0.0, 0.0]
+
+[record]
+rate = 1e7
+pre_samples = 100
+post_samples = 1500
+
+[output]
+vtk = false
+plots = false
+"#,
+            x = r_bead + r_sensor + gap
+        ),
+    )
+    .unwrap();
+    let out = tmp.path().join("run");
+    let o = grainwave(&["run", sc.to_str().unwrap(), "--out", out.to_str().unwrap(), "-q"]);
+    assert!(o.status.success(), "{}", text(&o));
+    let rec =
+        grainwave_signal::read::read_record(&out.join("records/record_10000000Hz.npz"), &Default::default())
+            .unwrap();
+    let dv: f64 = rec.channels[0].iter().sum::<f64>() * rec.dt_s;
+    let expect = 2.0 * m * v0 / (m + mass);
+    assert!(
+        (dv / expect - 1.0).abs() < 0.01,
+        "∫a dt = {dv} m/s, 2mv/(m+M) = {expect} m/s"
+    );
+    // the trigger sits at the collision, gap/v0 after the start
+    let t0 = rec.start_unix_s.unwrap();
+    assert!((t0 - gap / v0).abs() < 2e-6, "trigger at {t0} s");
+    // a mass that is not positive is refused with its key
+    let bad = std::fs::read_to_string(&sc)
+        .unwrap()
+        .replace(&format!("mass = {mass}"), "mass = -1.0");
+    std::fs::write(&sc, bad).unwrap();
+    let o = grainwave(&[
+        "run",
+        sc.to_str().unwrap(),
+        "--out",
+        tmp.path().join("bad").to_str().unwrap(),
+        "-q",
+    ]);
+    assert!(!o.status.success());
+    assert!(text(&o).contains("particles.list.1.mass"), "{}", text(&o));
+}

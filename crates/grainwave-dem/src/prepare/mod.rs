@@ -7,7 +7,8 @@
 //! - Protocols on a built [`crate::System`]: [`deposit`] (gravity deposition until at rest),
 //!   [`fire`] (FIRE energy minimisation), [`compress`] (to a target pressure or packing
 //!   fraction, affine + FIRE or servo walls), [`relax`] (tapping, cyclic compression).
-//! - Measures: [`cell`] (the region a packing's volume refers to), [`contacts`] (the closed
+//! - Measures: [`strain_curve`] (the uniaxial stress–strain curve and its Rankine–Hugoniot
+//!   shocks), [`cell`] (the region a packing's volume refers to), [`contacts`] (the closed
 //!   contacts with forces), [`stats`] (φ, Z, stress, distributions, fabric).
 //!
 //! Every random choice draws from one [`random::PrepRng`] seeded by the caller, in a fixed
@@ -23,6 +24,7 @@ pub mod mixture;
 pub mod random;
 pub mod relax;
 pub mod stats;
+pub mod strain_curve;
 
 pub use compress::{CompressOptions, CompressReport, CompressTarget, Deformation, compress};
 pub use deposit::{SettleOptions, SettleReport, deposit};
@@ -30,3 +32,4 @@ pub use fire::{FireOptions, FireReport, minimize};
 pub use lattice::{LatticeKind, LatticeSpec};
 pub use mixture::{Amount, Component, MixtureSpec, RadiusDist, RatioBasis};
 pub use stats::{PackingStats, stats};
+pub use strain_curve::{StrainCurveReport, StrainPoint, strain_curve};

@@ -377,7 +377,13 @@ pub const KEYS: &[KeyDoc] = &[
         "Put fixed walls on every non-periodic face of the box."
     ),
     k!("walls.name", "—", "walls.N", "[[walls]]: name used in outputs."),
-    k!("walls.point", "m", "required", "A point on the plane."),
+    k!("walls.point", "m", "required (or face)", "A point on the plane."),
+    k!(
+        "walls.face",
+        "—",
+        "none",
+        "Instead of point and normal: a face of the box, \"x_lo\", \"x_hi\", \"y_lo\", \"y_hi\", \"z_lo\", \"z_hi\" (outward normal), e.g. of the box a state file records (a compressed cell whose size depends on the pressure). The axis must not be periodic."
+    ),
     k!(
         "walls.normal",
         "—",
@@ -526,6 +532,12 @@ pub const KEYS: &[KeyDoc] = &[
         "Explicit particle: held fixed."
     ),
     k!(
+        "particles.list.mass",
+        "kg",
+        "density × volume",
+        "Explicit particle: its mass, e.g. an accelerometer's body (mass and size of the real sensor, several grains wide) read by a [[sensors]] accelerometer with `particle`."
+    ),
+    k!(
         "prepare.seed",
         "—",
         "simulation.seed",
@@ -656,7 +668,7 @@ pub const KEYS: &[KeyDoc] = &[
         "prepare.steps.kind",
         "—",
         "required",
-        "One protocol step, run in order: \"deposit\" (gravity, until at rest), \"minimize\" (FIRE), \"compress\" (to a pressure or packing fraction), \"tap\" (vertical kicks), \"cycle\" (load cycles)."
+        "One protocol step, run in order: \"deposit\" (gravity, until at rest), \"minimize\" (FIRE), \"compress\" (to a pressure or packing fraction), \"tap\" (vertical kicks), \"cycle\" (load cycles), \"strain_curve\" (measures the uniaxial stress–strain curve and its Rankine–Hugoniot shocks, then restores the packing)."
     ),
     k!(
         "prepare.steps.threshold",
@@ -753,6 +765,24 @@ pub const KEYS: &[KeyDoc] = &[
         "Pa",
         "required (wall cycle)",
         "cycle with walls: the unloaded pressure (below `pressure`)."
+    ),
+    k!(
+        "prepare.steps.strains",
+        "—",
+        "required (strain_curve) or strain_range",
+        "strain_curve: increasing compressive strains ε = 1 − L/L⁰ in (0, 0.5) along `deformation` (x, y or z); each is applied affinely from the unstrained packing and minimised with FIRE."
+    ),
+    k!(
+        "prepare.steps.strain_range",
+        "—",
+        "none",
+        "strain_curve: [first, last] strains, spaced logarithmically over `points` (instead of `strains`)."
+    ),
+    k!(
+        "prepare.steps.points",
+        "—",
+        "12",
+        "strain_curve: number of strains in `strain_range`."
     ),
     k!("sensors.name", "—", "required", "Channel name (unique)."),
     k!(
@@ -898,6 +928,12 @@ pub const KEYS: &[KeyDoc] = &[
         "m",
         "all slabs",
         "[near, far): distances of the slabs the front speed is fitted over."
+    ),
+    k!(
+        "front.stress_strain",
+        "—",
+        "none",
+        "The packing's uniaxial stress–strain curve (the stress_strain.csv a strain_curve step of grainwave prepare writes), relative to the scenario, or \"auto\": `<particles.file without extension>/stress_strain.csv`. With a velocity wall as `front.wall`, the summary's wave.theory_speed_m_per_s is the Rankine–Hugoniot shock speed U = √(Δσ/(ρΔε)), Δε = u_p/U, at the piston speed."
     ),
 ];
 

@@ -97,6 +97,21 @@ fn table_d<const D: usize>(
     Ok((t, v))
 }
 
+/// `"x_lo"` → (axis 0, upper = false); errors name `key` and the valid faces.
+fn parse_face<const D: usize>(l: &Loaded, key: &str, f: &str) -> Result<(usize, bool), ScenarioError> {
+    let names = ["x_lo", "x_hi", "y_lo", "y_hi", "z_lo", "z_hi"];
+    match names[..2 * D].iter().position(|n| *n == f) {
+        Some(k) => Ok((k / 2, k % 2 == 1)),
+        None => Err(l.error_at(
+            key,
+            format!(
+                "\"{f}\" is not a face of a {D}-D box; valid: {}",
+                names[..2 * D].join(", ")
+            ),
+        )),
+    }
+}
+
 /// The normal, tangential and rolling laws of `[contact]`.
 pub fn contact_laws(
     l: &Loaded,
@@ -269,10 +284,28 @@ pub fn to_packing<const D: usize>(l: &Loaded, base_dir: &Path) -> Result<Packing
     };
     b.gravity_profile(g);
     // walls
+    let mut faces: Vec<(usize, usize, bool, String)> = Vec::new();
     for (i, w) in s.walls.iter().enumerate() {
         let key = format!("walls.{i}");
-        let point = vec_d::<D>(l, &format!("{key}.point"), &w.point)?;
-        let normal = vec_d::<D>(l, &format!("{key}.normal"), &w.normal)?;
+        let (point, normal) = match &w.face {
+            Some(f) => {
+                let (c, hi) = parse_face::<D>(l, &format!("{key}.face"), f)?;
+                if !w.point.is_empty() || !w.normal.is_empty() {
+                    return Err(
+                        l.error_at(&format!("{key}.face"), "give face, or point and normal, not both")
+                    );
+                }
+                let mut n = [0.0; D];
+                n[c] = if hi { 1.0 } else { -1.0 };
+                // placed on the final box below (a state file's box is read later)
+                faces.push((b.walls_mut().len(), c, hi, format!("{key}.face")));
+                ([0.0; D], n)
+            }
+            None => (
+                vec_d::<D>(l, &format!("{key}.point"), &w.point)?,
+                vec_d::<D>(l, &format!("{key}.normal"), &w.normal)?,
+            ),
+        };
         let unit = grainwave_dem::vector::normalized(&normal).ok_or_else(|| {
             l.error_at(
                 &format!("{key}.normal"),
@@ -525,13 +558,48 @@ pub fn to_packing<const D: usize>(l: &Loaded, base_dir: &Path) -> Result<Packing
             )
         })?;
         speed = speed.max(vel.iter().map(|x| x * x).sum::<f64>().sqrt());
-        let k = b.add_particle(pos, vel, r, sp, None);
+        if let Some(m) = p.mass
+            && !(m.is_finite() && m > 0.0)
+        {
+            return Err(l.error_at(&format!("{key}.mass"), format!("{m} kg; a mass must be positive")));
+        }
+        let k = b.add_particle(pos, vel, r, sp, p.mass);
         if p.fixed {
             b.fix_particle(k);
         }
     }
     if !parts.list.is_empty() {
         sources.push(format!("{} listed particles", parts.list.len()));
+    }
+    // walls on box faces, now that the box is final
+    for (k, c, hi, key) in faces {
+        let bx = *b.simbox_ref();
+        if bx.periodic[c] {
+            return Err(l.error_at(
+                &key,
+                format!(
+                    "axis {} is periodic: a wall needs a bounded axis",
+                    ["x", "y", "z"][c]
+                ),
+            ));
+        }
+        let at = if hi { bx.hi[c] } else { bx.lo[c] };
+        if !at.is_finite() {
+            return Err(l.error_at(
+                &key,
+                "the box is open on that axis: give a [box] (or a state file that records one)",
+            ));
+        }
+        let w = &mut b.walls_mut()[k];
+        let mut p = [0.0; D];
+        for (d, v) in p.iter_mut().enumerate() {
+            *v = if d == c { at } else { 0.5 * (bx.lo[d] + bx.hi[d]) };
+            if !v.is_finite() {
+                *v = 0.0;
+            }
+        }
+        w.point = p;
+        w.point0 = p;
     }
     let generated = super::prepare::generate(l, &mut b, &radius_of)?;
     if let Some(g) = &generated {

@@ -16,14 +16,14 @@ use grainwave_dem::prepare::compress::{
 use grainwave_dem::prepare::fire::{FireOptions, minimize};
 use grainwave_dem::prepare::lattice::{self, LatticeKind, LatticeSpec};
 use grainwave_dem::prepare::mixture::{self, Amount, Component, MixtureSpec, RadiusDist, RatioBasis};
-use grainwave_dem::prepare::{SettleOptions, deposit, random, relax};
+use grainwave_dem::prepare::{SettleOptions, deposit, random, relax, strain_curve};
 use grainwave_dem::{DemError, System, SystemBuilder};
 use serde::Serialize;
 
 /// What one step did.
 #[derive(Debug, Clone, Serialize)]
 pub struct StepReport {
-    /// `deposit`, `minimize`, `compress`, `tap` or `cycle`
+    /// `deposit`, `minimize`, `compress`, `tap`, `cycle` or `strain_curve`
     pub kind: String,
     /// the engine's report of the step
     pub report: serde_json::Value,
@@ -357,6 +357,11 @@ enum Plan {
         low: f64,
         opts: WallCompressOptions,
     },
+    StrainCurve {
+        axis: usize,
+        strains: Vec<f64>,
+        fire: FireOptions,
+    },
 }
 
 fn plan_step(
@@ -514,6 +519,48 @@ fn plan_step(
                 speed,
                 settle: settle()?,
             }
+        }
+        StepKind::StrainCurve => {
+            let axis = match deformation {
+                Deformation::Uniaxial(a) => a,
+                Deformation::Isotropic => {
+                    return Err(l.error_at(
+                        &key("deformation"),
+                        "a strain_curve step strains one axis: give deformation = \"x\", \"y\" or \"z\"",
+                    ));
+                }
+            };
+            let strains = match (&s.strains, &s.strain_range) {
+                (Some(v), None) => v.clone(),
+                (None, Some(r)) if r.len() == 2 => {
+                    strain_curve::log_strains(r[0], r[1], s.points.unwrap_or(12))
+                        .map_err(|e| dem(l, &key("strain_range"), e))?
+                }
+                (None, Some(r)) => {
+                    return Err(l.error_at(
+                        &key("strain_range"),
+                        format!("{} values; give [first, last]", r.len()),
+                    ));
+                }
+                (None, None) => {
+                    return Err(l.error_at(
+                        &key("strains"),
+                        "a strain_curve step needs `strains` (a list) or `strain_range` = [first, last]",
+                    ));
+                }
+                (Some(_), Some(_)) => {
+                    return Err(l.error_at(&key("strain_range"), "give strains or strain_range, not both"));
+                }
+            };
+            for (k, &e) in strains.iter().enumerate() {
+                if !(e > 0.0 && e < 0.5) || (k > 0 && e <= strains[k - 1]) {
+                    return Err(l.error_at(
+                        &key("strains"),
+                        format!("entry {k} is {e}: strains increase strictly and lie in (0, 0.5)"),
+                    ));
+                }
+            }
+            Plan::StrainCurve { axis, strains, fire }
         }
         StepKind::Cycle => {
             let cycles = s
@@ -719,6 +766,9 @@ pub fn run_steps<const D: usize>(
                 opts.walls = walls;
                 set_timestep(l, &mut sys, v_base.max(opts.max_speed_m_s), &key)?;
                 json(relax::cycle_walls(&mut sys, cycles, &opts, &low_n).map_err(err)?)
+            }
+            Plan::StrainCurve { axis, strains, fire } => {
+                json(strain_curve::strain_curve(&mut sys, axis, &strains, &fire).map_err(err)?)
             }
         };
         let st = grainwave_dem::prepare::stats::packing_fraction(&sys);

@@ -68,9 +68,14 @@ pub struct WallSection {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub name: Option<String>,
     /// a point on the plane [m]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub point: Vec<f64>,
     /// outward unit normal (pointing away from the particles)
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub normal: Vec<f64>,
+    /// or: a face of the box ("x_lo", "x_hi", "y_lo", ...), e.g. of a state file's recorded box
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub face: Option<String>,
     /// fixed, velocity, profile, sine, free or servo
     #[serde(default = "fixed")]
     pub kind: WallKind,
@@ -166,6 +171,9 @@ pub struct ParticleEntry {
     /// held fixed
     #[serde(default)]
     pub fixed: bool,
+    /// mass [kg] (default: the species' density × volume), e.g. a buried sensor's body
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass: Option<f64>,
 }
 
 /// `[particles]`: where the particles come from.

@@ -28,6 +28,7 @@ named_choice!(
         Compress => "compress",
         Tap => "tap",
         Cycle => "cycle",
+        StrainCurve => "strain_curve",
     }
 );
 
@@ -152,7 +153,7 @@ fn attempts() -> usize {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StepSection {
-    /// deposit, minimize, compress, tap or cycle
+    /// deposit, minimize, compress, tap, cycle or strain_curve
     pub kind: StepKind,
     /// deposit/tap: at rest when KE/N < threshold · m̄|g|d̄
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -202,6 +203,15 @@ pub struct StepSection {
     /// cycle with walls: the unloaded pressure [Pa]
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub low_pressure: Option<f64>,
+    /// strain_curve: the compressive strains ε = 1 − L/L⁰ to measure σ_aa at
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub strains: Option<Vec<f64>>,
+    /// strain_curve: or [first, last] strains, spaced logarithmically over `points`
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub strain_range: Option<Vec<f64>>,
+    /// strain_curve: number of strains in `strain_range`
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub points: Option<usize>,
 }
 
 fn isotropic() -> DeformationName {

@@ -158,6 +158,10 @@ pub struct FrontSection {
     /// [near, far) distances [m] of the slabs the speed is fitted over (default: all)
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub window: Option<[f64; 2]>,
+    /// the packing's measured stress–strain curve (CSV of a strain_curve preparation step),
+    /// or "auto" (the report folder of `particles.file`): Rankine–Hugoniot theory for a piston
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stress_strain: Option<String>,
 }
 
 fn speed() -> FrontQuantity {

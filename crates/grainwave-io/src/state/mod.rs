@@ -13,6 +13,7 @@ pub mod csv;
 pub mod lammps;
 pub mod npz;
 pub mod plots;
+pub mod stress_strain;
 pub mod system;
 
 use crate::IoError;

@@ -134,6 +134,30 @@ fn prepare_d<const D: usize>(args: &Args, loaded: &Loaded) -> miette::Result<()>
             plots.push(p.png.file_name().map(|s| s.to_string_lossy().to_string()));
         }
     }
+    // a strain_curve step's curve travels with the packing as a CSV (read by a run's
+    // [front] stress_strain)
+    let curves: Vec<_> = report
+        .steps
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| s.kind == "strain_curve")
+        .filter_map(|(i, s)| Some((i, state::stress_strain::StressStrain::from_report(&s.report)?)))
+        .collect();
+    let mut curve_files = Vec::new();
+    for (i, c) in &curves {
+        let stem = if curves.len() == 1 {
+            "stress_strain".to_string()
+        } else {
+            format!("stress_strain_step{}", i + 1)
+        };
+        c.write(&out.file(&format!("{stem}.csv")))?;
+        curve_files.push(format!("{stem}.csv"));
+        if !args.no_plots {
+            for s in c.plot(out.path(), &stem).map_err(miette::Report::new)? {
+                plots.push(s.png.file_name().map(|s| s.to_string_lossy().to_string()));
+            }
+        }
+    }
     let wall_s = started.elapsed().as_secs_f64();
     let summary = serde_json::json!({
         "kind": "prepare",
@@ -147,6 +171,7 @@ fn prepare_d<const D: usize>(args: &Args, loaded: &Loaded) -> miette::Result<()>
         "stats": st,
         "wall_time_s": wall_s,
         "plots": plots,
+        "stress_strain": curve_files,
         "provenance": Provenance::current(),
     });
     grainwave_io::json::write_pretty(&out.file("summary.json"), &summary)?;

@@ -30,6 +30,10 @@ pub struct Args {
     /// power-law exponents drawn as reference lines (log scale), e.g. 0.2,0.1667
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     pub reference_slopes: Vec<f64>,
+    /// fit the power law only over points with x ≥ this (e.g. above a crossover); the
+    /// reference slopes pass through that fit
+    #[arg(long, value_name = "X")]
+    pub fit_min: Option<f64>,
     /// threads (default: all cores)
     #[arg(long)]
     pub threads: Option<usize>,
@@ -109,6 +113,7 @@ pub fn run(args: Args) -> miette::Result<()> {
         },
         against: args.against.clone(),
         reference_slopes: args.reference_slopes.clone(),
+        fit_min: args.fit_min,
     };
     if let Err(e) = sweep::write(&rows, &axes, &plot, out.path()) {
         out.fail(&format!("writing the sweep failed: {e}"))?;

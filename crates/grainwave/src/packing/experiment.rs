@@ -15,6 +15,7 @@ pub fn check<const D: usize>(
     let sys = super::build(plan)?;
     waves::build_sensors(loaded, &sys)?;
     waves::build_front(loaded, &sys, plan.timescales.contact_time())?;
+    super::shock_theory::predict(loaded, &sys)?;
     Ok(())
 }
 
@@ -40,6 +41,7 @@ pub fn run<const D: usize>(
         Some(d) if s.network => Some((d.join("network"), every)),
         _ => None,
     };
+    let shock = super::shock_theory::predict(loaded, &sys)?;
     let mut wave_obs = waves::WaveObserver::new(sensors, slabs, network)?;
     let mut observers: Vec<&mut dyn Observer<D>> = Vec::new();
     if let Some(v) = vtk.as_mut() {
@@ -51,7 +53,11 @@ pub fn run<const D: usize>(
     let front = wave_obs
         .slabs
         .as_ref()
-        .map(|sl| waves::front_summary(loaded, sl, plan.excitation_speed_m_s));
+        .map(|sl| waves::front_summary(loaded, sl, plan.excitation_speed_m_s))
+        .map(|(f, a)| match &shock {
+            Some(p) => (f.with_shock_theory(p), a),
+            None => (f, a),
+        });
     summary.wave = front.as_ref().map(|f| f.0.clone());
     if let Some(note) = front.as_ref().and_then(|f| f.0.note.clone()) {
         summary.warnings.push(note);

@@ -33,6 +33,50 @@ pub struct FrontSummary {
     /// why a speed is missing
     #[serde(skip_serializing_if = "Option::is_none")]
     pub note: Option<String>,
+    /// the theory beside the measured speed ("rankine_hugoniot": the packing's own
+    /// stress–strain curve, `[front] stress_strain`)
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub theory: Option<String>,
+    /// its front speed [m/s]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub theory_speed_m_per_s: Option<f64>,
+    /// measured/theory − 1
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub relative_difference: Option<f64>,
+    /// the piston's speed into the packing, u_p [m/s] (with a Rankine–Hugoniot theory)
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub piston_speed_m_per_s: Option<f64>,
+    /// compressive strain behind the predicted shock
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub theory_strain_behind: Option<f64>,
+    /// stress along the front behind the predicted shock [Pa]
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub theory_stress_behind_pa: Option<f64>,
+    /// the stress–strain curve used
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub theory_curve: Option<String>,
+    /// why the theory has no speed (e.g. a piston too fast for the measured curve)
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub theory_note: Option<String>,
+}
+
+impl FrontSummary {
+    /// Adds the Rankine–Hugoniot prediction `p`.
+    pub fn with_shock_theory(mut self, p: &super::shock_theory::ShockPrediction) -> Self {
+        self.theory = Some("rankine_hugoniot".into());
+        self.piston_speed_m_per_s = Some(p.piston_speed_m_per_s);
+        self.theory_curve = Some(p.curve.display().to_string());
+        match &p.speed_m_per_s {
+            Ok(u) => {
+                self.theory_speed_m_per_s = Some(*u);
+                self.relative_difference = self.speed_m_per_s.map(|v| v / u - 1.0);
+                self.theory_strain_behind = p.strain_behind;
+                self.theory_stress_behind_pa = p.stress_behind_pa;
+            }
+            Err(e) => self.theory_note = Some(e.clone()),
+        }
+        self
+    }
 }
 
 /// Analyses the slabs; `excitation_speed` [m/s] sets the speed threshold.
@@ -141,6 +185,14 @@ pub fn front_summary<const D: usize>(
             slabs_arrived: arrived,
             slabs_in_window: inw.len(),
             decay_length_m,
+            theory: None,
+            theory_speed_m_per_s: None,
+            relative_difference: None,
+            piston_speed_m_per_s: None,
+            theory_strain_behind: None,
+            theory_stress_behind_pa: None,
+            theory_curve: None,
+            theory_note: None,
             decay_exponent,
             note,
         },

@@ -7,6 +7,7 @@ pub mod experiment;
 pub mod front;
 pub mod network;
 pub mod outputs;
+pub mod shock_theory;
 pub mod summary;
 pub mod wave_outputs;
 pub mod waves;
