@@ -40,5 +40,5 @@ pub use material::Material;
 pub use particles::Particles;
 pub use simbox::SimBox;
 pub use species::{Shape, Species};
-pub use system::{ContactTimescales, System, SystemBuilder};
+pub use system::{CHECKPOINT_FORMAT, Checkpoint, CheckpointArray, ContactTimescales, System, SystemBuilder};
 pub use walls::{Servo, Wall, WallMotion};

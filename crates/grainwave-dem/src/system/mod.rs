@@ -6,6 +6,7 @@
 //! - [`dispatch`]: picks the force loops for the laws (chain, generic, frictional).
 
 mod builder;
+mod checkpoint;
 mod deform;
 mod dispatch;
 mod step;
@@ -14,6 +15,7 @@ mod timescales;
 pub use timescales::ContactTimescales;
 
 pub use builder::SystemBuilder;
+pub use checkpoint::{CHECKPOINT_FORMAT, Checkpoint, CheckpointArray};
 
 use crate::contact::ContactLaws;
 use crate::forces::frictional::History;
@@ -73,6 +75,9 @@ pub struct System<const D: usize> {
     disp_bound: f64,
     wall_bound: f64,
     r_min: f64,
+    /// positions and wall points at the last neighbour-list build (for checkpoints)
+    ref_pos: [Vec<f64>; D],
+    ref_wall: Vec<[f64; D]>,
 }
 
 impl<const D: usize> System<D> {
@@ -206,6 +211,7 @@ impl<const D: usize> System<D> {
         let old = want_maps.then(|| (self.neighbors.pairs.clone(), self.neighbors.walls.clone()));
         self.neighbors
             .build(&self.particles, &self.walls, &self.simbox, &self.laws)?;
+        self.keep_reference();
         if let Some((old_pairs, old_walls)) = old {
             let map = self.neighbors.pairs.map_from(&old_pairs);
             let wall_maps: Vec<Vec<u32>> = self
@@ -259,6 +265,7 @@ impl<const D: usize> System<D> {
             + self.history.as_ref().map_or(0, hist)
             + self.wall_history.iter().map(hist).sum::<usize>()
             + self.fixed.capacity() * 8
+            + self.ref_pos.iter().map(|v| v.capacity() * 8).sum::<usize>()
     }
 
     /// For each original particle index (the input order), its slot.
