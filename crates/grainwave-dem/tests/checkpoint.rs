@@ -179,7 +179,11 @@ fn frictional_servo_packing_resumes_bit_for_bit_at_1_and_2_threads() {
         // loaded, the servo lid moves and energy was dissipated
         assert!(u64_of(&straight, "neighbor_builds") > u64_of(&mid, "neighbor_builds") + 2);
         let (fx, fy) = (f64s(&mid, "history_ft_x"), f64s(&mid, "history_ft_y"));
-        let loaded = fx.iter().zip(fy).filter(|(x, y)| **x != 0.0 || **y != 0.0).count();
+        let loaded = fx
+            .iter()
+            .zip(fy)
+            .filter(|(x, y)| **x != 0.0 || **y != 0.0)
+            .count();
         assert!(loaded > 20, "{loaded} loaded tangential springs");
         assert!(f64s(&mid, "wall_speed_n")[1] != 0.0);
         assert!(f64s(&straight, "ledger_j")[2] > 0.0);
@@ -240,7 +244,10 @@ fn bad_checkpoints_are_refused_with_the_reason() {
         CheckpointArray::Str(vec!["grainwave.checkpoint.v9".into()]),
     );
     let e = err(&cp, frictional_servo_box);
-    assert!(e.contains("format") && e.contains("v9") && e.contains("v1"), "{e}");
+    assert!(
+        e.contains("format") && e.contains("v9") && e.contains("v1"),
+        "{e}"
+    );
     let mut cp = good.clone();
     cp.arrays.remove("history_a");
     let e = err(&cp, frictional_servo_box);

@@ -14,6 +14,7 @@
 
 pub mod atomic;
 pub mod benchfile;
+pub mod checkpoint;
 pub mod csv;
 pub mod error;
 pub mod json;

@@ -217,7 +217,10 @@ impl Checkpoint {
 
     fn put_history<const D: usize>(&mut self, prefix: &str, h: &History<D>) {
         for c in 0..D {
-            self.put_f64(format!("{prefix}_ft_{}", AXES[c]), h.ft.iter().map(|f| f[c]).collect());
+            self.put_f64(
+                format!("{prefix}_ft_{}", AXES[c]),
+                h.ft.iter().map(|f| f[c]).collect(),
+            );
         }
         self.put_f64(format!("{prefix}_a"), h.a.clone());
     }
@@ -339,8 +342,14 @@ impl<const D: usize> System<D> {
         for c in 0..D {
             let a = AXES[c];
             cp.put_f64(format!("wall_point_{a}"), w.iter().map(|w| w.point[c]).collect());
-            cp.put_f64(format!("wall_point0_{a}"), w.iter().map(|w| w.point0[c]).collect());
-            cp.put_f64(format!("wall_velocity_{a}"), w.iter().map(|w| w.velocity[c]).collect());
+            cp.put_f64(
+                format!("wall_point0_{a}"),
+                w.iter().map(|w| w.point0[c]).collect(),
+            );
+            cp.put_f64(
+                format!("wall_velocity_{a}"),
+                w.iter().map(|w| w.velocity[c]).collect(),
+            );
             cp.put_f64(format!("wall_force_{a}"), w.iter().map(|w| w.force[c]).collect());
             cp.put_f64(
                 format!("wall_reference_{a}"),
@@ -529,11 +538,7 @@ impl<const D: usize> System<D> {
                     if w.len() != r.omega[k].len() || t.len() != r.torque[k].len() {
                         return Err(bad(
                             &format!("angular_velocity_{}", AXES[k]),
-                            format!(
-                                "has {} values, expected {}",
-                                w.len(),
-                                r.omega[k].len()
-                            ),
+                            format!("has {} values, expected {}", w.len(), r.omega[k].len()),
                         ));
                     }
                     r.omega[k] = w.to_vec();
@@ -548,12 +553,20 @@ impl<const D: usize> System<D> {
         self.r_min = self.particles.min_radius();
         let periodic = match cp.get("box_periodic")? {
             CheckpointArray::Bool(v) if v.len() == D => v.clone(),
-            other => return Err(bad("box_periodic", format!("expected {D} bool, found {} {}", other.len(), other.type_name()))),
+            other => {
+                return Err(bad(
+                    "box_periodic",
+                    format!("expected {D} bool, found {} {}", other.len(), other.type_name()),
+                ));
+            }
         };
         if periodic != self.simbox.periodic {
             return Err(mismatch(
                 "box.periodic",
-                format!("the checkpoint's periodic axes are {periodic:?}, the scenario's {:?}", self.simbox.periodic),
+                format!(
+                    "the checkpoint's periodic axes are {periodic:?}, the scenario's {:?}",
+                    self.simbox.periodic
+                ),
             ));
         }
         // open axes are unbounded (±∞)
@@ -589,7 +602,10 @@ impl<const D: usize> System<D> {
             if cp.u32s(&name, None)? != l.i.as_slice() {
                 return Err(mismatch(
                     "neighbour list",
-                    format!("the candidate list of wall `{}` differs from the stored one", self.walls[k].name),
+                    format!(
+                        "the candidate list of wall `{}` differs from the stored one",
+                        self.walls[k].name
+                    ),
                 ));
             }
         }
@@ -622,7 +638,8 @@ impl<const D: usize> System<D> {
         if self.history.is_some() {
             self.history = Some(cp.history("history", self.neighbors.pairs.len())?);
             for k in 0..nw {
-                self.wall_history[k] = cp.history(&format!("wall_{k}_history"), self.neighbors.walls[k].i.len())?;
+                self.wall_history[k] =
+                    cp.history(&format!("wall_{k}_history"), self.neighbors.walls[k].i.len())?;
             }
         }
         if self.record.is_some() {

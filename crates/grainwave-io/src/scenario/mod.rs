@@ -10,6 +10,7 @@ pub mod keys;
 pub mod locate;
 pub mod overrides;
 pub mod packing;
+pub mod physics;
 pub mod prepare;
 pub mod schema;
 pub mod schema_packing;
