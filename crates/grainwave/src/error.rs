@@ -35,6 +35,20 @@ pub enum RunError {
         /// largest accepted step [s]
         limit_s: f64,
     },
+    /// A checkpoint cannot continue this run.
+    #[error("cannot resume from `{}`: {message}", path.display())]
+    #[diagnostic(
+        code(grainwave::run::restart),
+        help(
+            "resume with the scenario (and --set overrides) that wrote the checkpoint; checkpoints come from `grainwave run --checkpoint-every`"
+        )
+    )]
+    Restart {
+        /// the checkpoint file
+        path: std::path::PathBuf,
+        /// what does not fit
+        message: String,
+    },
     /// The run was interrupted.
     #[error("interrupted at step {step}")]
     #[diagnostic(code(grainwave::run::interrupted))]

@@ -122,8 +122,11 @@ impl Checkpoint {
         Ok(v)
     }
 
-    fn bounds(&self, name: &str) -> Result<Vec<f64>, DemError> {
+    fn bounds(&self, name: &str, len: usize) -> Result<Vec<f64>, DemError> {
         match self.get(name)? {
+            CheckpointArray::F64(v) if v.len() != len => {
+                Err(bad(name, format!("has {} values, expected {len}", v.len())))
+            }
             CheckpointArray::F64(v) if v.iter().any(|x| x.is_nan()) => Err(bad(name, "holds a NaN")),
             CheckpointArray::F64(v) => Ok(v.clone()),
             other => Err(bad(name, format!("is {}, expected float64", other.type_name()))),
@@ -570,12 +573,10 @@ impl<const D: usize> System<D> {
             ));
         }
         // open axes are unbounded (±∞)
-        let lo = cp.bounds("box_lo")?;
-        let hi = cp.bounds("box_hi")?;
-        for c in 0..D {
-            self.simbox.lo[c] = lo[c];
-            self.simbox.hi[c] = hi[c];
-        }
+        let lo = cp.bounds("box_lo", D)?;
+        let hi = cp.bounds("box_hi", D)?;
+        self.simbox.lo.copy_from_slice(&lo);
+        self.simbox.hi.copy_from_slice(&hi);
         // walls at their reference points, to rebuild the lists of the last build
         let mut wall_ref = vec![[0.0; D]; nw];
         for c in 0..D {

@@ -31,6 +31,14 @@ pub struct Args {
     /// no progress bar or summary on the console
     #[arg(long, short)]
     pub quiet: bool,
+    /// 2-D/3-D: write checkpoint.npz into the run folder every STEPS steps (`5000`) or
+    /// simulated seconds (`2e-3s`, `2ms`), and at the end
+    #[arg(long, value_name = "STEPS|SECONDS")]
+    pub checkpoint_every: Option<String>,
+    /// 2-D/3-D: continue from a checkpoint.npz (same scenario physics; bit for bit at the
+    /// same thread count); writes a new run folder
+    #[arg(long, value_name = "CHECKPOINT")]
+    pub resume: Option<PathBuf>,
 }
 
 fn default_out(path: &std::path::Path) -> PathBuf {
@@ -52,6 +60,11 @@ pub fn run(args: Args) -> miette::Result<()> {
         2 => return run_packing::<2>(&args, &loaded, &opts),
         3 => return run_packing::<3>(&args, &loaded, &opts),
         _ => {}
+    }
+    if args.checkpoint_every.is_some() || args.resume.is_some() {
+        miette::bail!(
+            "--checkpoint-every and --resume apply to 2-D/3-D runs; a chain (simulation.dimension = 1) runs in seconds and is rerun instead"
+        );
     }
     let plan = chain::plan(&loaded, &opts)?;
     let target = args.out.clone().unwrap_or_else(|| default_out(&args.scenario));
@@ -94,15 +107,44 @@ pub fn run(args: Args) -> miette::Result<()> {
 /// `grainwave run` for a 2-D/3-D scenario.
 fn run_packing<const D: usize>(args: &Args, loaded: &scenario::Loaded, opts: &Options) -> miette::Result<()> {
     use grainwave::packing;
-    let plan = packing::plan::<D>(loaded, opts)?;
+    use grainwave::packing::restart::{Every, Resume};
+    let every = args
+        .checkpoint_every
+        .as_deref()
+        .map(Every::parse)
+        .transpose()
+        .map_err(|m| miette::miette!("{m}"))?;
+    let resume = args.resume.as_deref().map(Resume::read).transpose()?;
+    let mut plan = packing::plan::<D>(loaded, opts)?;
     if args.check_timestep {
         eprintln!("note: --check-timestep compares wave speeds and applies to chains; ignored");
     }
+    if let Some(r) = &resume {
+        let warnings = r.check(&plan)?;
+        for w in &warnings {
+            eprintln!("warning: {w}");
+        }
+        plan.warnings.extend(warnings);
+    }
     packing::experiment::check(loaded, &plan)?;
+    let control = packing::experiment::Control {
+        resume,
+        checkpoint_every: every.map(|e| e.steps(plan.dt_s)),
+    };
     let target = args.out.clone().unwrap_or_else(|| default_out(&args.scenario));
     let out = OutDir::create(&target, args.overwrite)?;
+    if let (Some(every), false) = (control.checkpoint_every, args.quiet) {
+        eprintln!(
+            "checkpoints every {every} steps: {} while running (a killed run leaves it there), {} when done",
+            out.file(packing::restart::CHECKPOINT_FILE).display(),
+            out.target().join(packing::restart::CHECKPOINT_FILE).display()
+        );
+    }
     let bar = progress_bar(plan.steps, args.quiet);
-    let result = packing::experiment::run(loaded, &plan, Some(out.path()), &mut |step, _| {
+    if let Some(r) = &control.resume {
+        bar.set_position(r.step()?);
+    }
+    let result = packing::experiment::run_with(loaded, &plan, Some(out.path()), &control, &mut |step, _| {
         bar.set_position(step);
         true
     });
@@ -159,6 +201,22 @@ fn run_packing<const D: usize>(args: &Args, loaded: &scenario::Loaded, opts: &Op
         }
         for r in &summary.records {
             println!("  record: {r}");
+        }
+        if let Some(r) = &summary.restart {
+            if let Some(from) = r["resumed_from"].as_str() {
+                println!(
+                    "  resumed from {from} at step {} (t = {:.4e} s); records start there",
+                    r["resumed_at_step"],
+                    r["resumed_at_time_s"].as_f64().unwrap_or(0.0)
+                );
+            }
+            if r["checkpoint"].is_object() {
+                println!(
+                    "  checkpoint: {} (step {})",
+                    path.join(packing::restart::CHECKPOINT_FILE).display(),
+                    r["checkpoint"]["at_step"]
+                );
+            }
         }
         for w in &summary.warnings {
             println!("  warning: {w}");

@@ -1,6 +1,7 @@
 //! One 2-D/3-D run end to end: the plan's system with its sensors, front slabs, ParaView
 //! frames and force network, simulated, summarised and written. `grainwave run` and
 //! `grainwave sweep` both call [`run`].
+use super::restart::{CheckpointWriter, Resume};
 use super::summary::{self, PackingSummary};
 use super::{Observer, Outcome, Plan, outputs::VtkFrames, waves};
 use crate::RunError;
@@ -18,6 +19,15 @@ pub fn check<const D: usize>(
     Ok(())
 }
 
+/// Checkpoint/restart of a run ([`run_with`]).
+#[derive(Debug, Clone, Default)]
+pub struct Control {
+    /// continue from this checkpoint (checked with [`Resume::check`] beforehand)
+    pub resume: Option<Resume>,
+    /// write `checkpoint.npz` into the run folder every so many steps and at the end
+    pub checkpoint_every: Option<u64>,
+}
+
 /// Runs `plan` (of `loaded`); with `dir`, writes every output there (frames stream into it
 /// during the run); without, only the summary is made. `progress(step, steps)` may return
 /// `false` to interrupt.
@@ -27,15 +37,35 @@ pub fn run<const D: usize>(
     dir: Option<&Path>,
     progress: &mut dyn FnMut(u64, u64) -> bool,
 ) -> Result<(Outcome<D>, PackingSummary), RunError> {
+    run_with(loaded, plan, dir, &Control::default(), progress)
+}
+
+/// [`run`] with checkpoints written or a checkpoint resumed (sensors and fronts are placed on
+/// the freshly built system, then the checkpoint is restored: their records start at the
+/// resume time).
+pub fn run_with<const D: usize>(
+    loaded: &grainwave_io::scenario::Loaded,
+    plan: &Plan<D>,
+    dir: Option<&Path>,
+    control: &Control,
+    progress: &mut dyn FnMut(u64, u64) -> bool,
+) -> Result<(Outcome<D>, PackingSummary), RunError> {
     let s = &loaded.scenario.output;
     let every = (plan.steps / s.vtk_frames.max(1) as u64).max(1);
     let mut vtk = match dir {
         Some(d) if s.vtk => Some(VtkFrames::new(d, every)?),
         _ => None,
     };
-    let sys = super::build(plan)?;
+    let mut sys = super::build(plan)?;
     let sensors = waves::build_sensors(loaded, &sys)?;
     let slabs = waves::build_front(loaded, &sys, plan.timescales.contact_time())?;
+    if let Some(r) = &control.resume {
+        r.restore(&mut sys)?;
+    }
+    let mut checkpoints = match (dir, control.checkpoint_every) {
+        (Some(d), Some(every)) => Some(CheckpointWriter::new(plan, d, every)),
+        _ => None,
+    };
     let network = match dir {
         Some(d) if s.network => Some((d.join("network"), every)),
         _ => None,
@@ -46,8 +76,30 @@ pub fn run<const D: usize>(
         observers.push(v);
     }
     observers.push(&mut wave_obs);
+    if let Some(c) = checkpoints.as_mut() {
+        observers.push(c);
+    }
     let outcome = super::simulate_system(plan, sys, &mut observers, progress)?;
     let mut summary = summary::build(&outcome);
+    if control.resume.is_some() || checkpoints.is_some() {
+        let resumed = control.resume.as_ref();
+        summary.restart = Some(serde_json::json!({
+            "resumed_from": resumed.map(|r| r.path.display().to_string()),
+            "resumed_at_step": outcome.start_step,
+            "resumed_at_time_s": resumed.and_then(|r| r.file.checkpoint.time_s().ok()),
+            "records": if resumed.is_some() {
+                "energy, wall, sensor and front records and frames start at the resume time"
+            } else {
+                "from the start"
+            },
+            "checkpoint": checkpoints.as_ref().map(|c| serde_json::json!({
+                "file": super::restart::CHECKPOINT_FILE,
+                "every_steps": control.checkpoint_every,
+                "written": c.written,
+                "at_step": outcome.system.step_count,
+            })),
+        }));
+    }
     let front = wave_obs
         .slabs
         .as_ref()

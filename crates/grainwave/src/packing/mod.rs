@@ -7,6 +7,8 @@ pub mod experiment;
 pub mod front;
 pub mod network;
 pub mod outputs;
+pub mod report;
+pub mod restart;
 pub mod summary;
 pub mod wave_outputs;
 pub mod waves;
@@ -57,13 +59,19 @@ pub struct Plan<const D: usize> {
     pub source: String,
     /// warnings for the console and the summary
     pub warnings: Vec<String>,
+    /// the preparation's report (`[prepare]`, or the report `grainwave prepare` wrote beside
+    /// the state file of `[particles]`), for the summary's `prepare` object
+    pub prepare: Option<serde_json::Value>,
 }
 
 /// Builds the packing, resolves the automatic step and checks a given one.
 pub fn plan<const D: usize>(loaded: &Loaded, opts: &Options) -> Result<Plan<D>, RunError> {
     let s = &loaded.scenario;
     // [[prepare.steps]] run here, before the wave (grainwave_io::scenario::prepare)
-    let (setup, _prepared) = prepare::prepared_packing::<D>(loaded, &loaded.base_dir())?;
+    let prepare_started = std::time::Instant::now();
+    let generated = s.prepare.is_some();
+    let (setup, prepared) = prepare::prepared_packing::<D>(loaded, &loaded.base_dir())?;
+    let prepare_s = prepare_started.elapsed().as_secs_f64();
     let mut warnings = Vec::new();
     // time the contacts on a provisional build
     let mut probe = setup.builder.clone();
@@ -138,6 +146,18 @@ pub fn plan<const D: usize>(loaded: &Loaded, opts: &Options) -> Result<Plan<D>, 
     if waves::needs_contacts(loaded) {
         builder.record_contacts(true);
     }
+    let prepare = if generated {
+        Some(report::prepared(
+            loaded,
+            &builder,
+            prepared.as_ref(),
+            setup.generated.as_deref(),
+            &setup.source,
+            prepare_s,
+        )?)
+    } else {
+        report::from_state_file(loaded)
+    };
     Ok(Plan {
         loaded: loaded.clone(),
         builder,
@@ -152,6 +172,7 @@ pub fn plan<const D: usize>(loaded: &Loaded, opts: &Options) -> Result<Plan<D>, 
         excitation_speed_m_s: setup.characteristic_speed_m_s,
         source: setup.source,
         warnings,
+        prepare,
     })
 }
 
@@ -198,6 +219,8 @@ pub struct Outcome<const D: usize> {
     pub walls: WallSeries,
     /// wall-clock time of the integration [s]
     pub wall_seconds: f64,
+    /// the step the run started from (0, or a checkpoint's step when resumed)
+    pub start_step: u64,
 }
 
 /// Builds the plan's system (before the run, e.g. to place sensors on it).
@@ -215,7 +238,8 @@ pub fn simulate<const D: usize>(
     simulate_system(plan, build(plan)?, observers, progress)
 }
 
-/// Runs the plan from an already built system.
+/// Runs the plan from an already built system, from its current step (0, or a restored
+/// checkpoint's) to the plan's last.
 pub fn simulate_system<const D: usize>(
     plan: &Plan<D>,
     mut sys: System<D>,
@@ -231,7 +255,8 @@ pub fn simulate_system<const D: usize>(
     }
     let report_every = (plan.steps / 200).clamp(1, 20_000);
     let start = std::time::Instant::now();
-    for step in 1..=plan.steps {
+    let start_step = sys.step_count;
+    for step in start_step + 1..=plan.steps {
         sys.step()?;
         energy.observe(&sys);
         walls.observe(&sys);
@@ -257,5 +282,6 @@ pub fn simulate_system<const D: usize>(
         energy_series,
         walls,
         wall_seconds,
+        start_step,
     })
 }

@@ -88,6 +88,14 @@ pub struct PackingSummary {
     /// sensor record files written (relative to the run folder)
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub records: Vec<String>,
+    /// the preparation (`[prepare]` or the report beside a prepared state file): seed,
+    /// generated particles, every step's report and the statistics of the state the run
+    /// starts from (packing fraction, Z with and without rattlers, pressure, ...)
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub prepare: Option<serde_json::Value>,
+    /// checkpoint/restart: the checkpoint resumed from, the checkpoints written
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub restart: Option<serde_json::Value>,
     /// warnings
     pub warnings: Vec<String>,
     /// where the result came from
@@ -157,7 +165,7 @@ pub fn build<const D: usize>(o: &Outcome<D>) -> PackingSummary {
         duration_s: sys.time,
         wall_seconds: o.wall_seconds,
         particle_steps_per_second: if o.wall_seconds > 0.0 {
-            n as f64 * sys.step_count as f64 / o.wall_seconds
+            n as f64 * (sys.step_count - o.start_step) as f64 / o.wall_seconds
         } else {
             0.0
         },
@@ -181,6 +189,8 @@ pub fn build<const D: usize>(o: &Outcome<D>) -> PackingSummary {
         walls,
         wave: None,
         records: Vec::new(),
+        prepare: plan.prepare.clone(),
+        restart: None,
         warnings: plan.warnings.clone(),
         provenance: prov,
     }
