@@ -645,9 +645,16 @@ impl<const D: usize> System<D> {
         }
         if self.record.is_some() {
             let counts = cp.u64s("record_walls", Some(3))?;
+            if counts.iter().any(|&c| c as usize > nw) {
+                return Err(bad(
+                    "record_walls",
+                    format!("{counts:?}: more walls than the {nw} walls"),
+                ));
+            }
+            let np = self.neighbors.pairs.len();
             let mut r = ContactRecord {
-                pair_overlap: cp.f64s("record_pair_overlap", None)?.to_vec(),
-                pair_force: cp.f64s("record_pair_force", None)?.to_vec(),
+                pair_overlap: cp.f64s("record_pair_overlap", Some(np))?.to_vec(),
+                pair_force: cp.f64s("record_pair_force", Some(np))?.to_vec(),
                 pair_tangential: cp.tangential("record_pair_tangential")?,
                 ..Default::default()
             };
