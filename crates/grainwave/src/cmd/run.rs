@@ -127,6 +127,10 @@ fn run_packing<const D: usize>(args: &Args, loaded: &scenario::Loaded, opts: &Op
         plan.warnings.extend(warnings);
     }
     packing::experiment::check(loaded, &plan)?;
+    if let Some(r) = &resume {
+        // the engine's own checks (particles, walls, laws, lists) before a folder exists
+        r.restore(&mut packing::build(&plan)?)?;
+    }
     let control = packing::experiment::Control {
         resume,
         checkpoint_every: every.map(|e| e.steps(plan.dt_s)),
