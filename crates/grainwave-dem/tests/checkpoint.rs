@@ -1,6 +1,7 @@
 //! Checkpoint/restart: N steps, checkpoint, restore onto a freshly built system, M steps
 //! equals N + M uninterrupted steps bit for bit (positions, velocities, angular velocities,
-//! forces, torques, tangential history, wall states, clock, ledger), at 1 and 2 threads.
+//! forces, torques, tangential history, wall states, clock, ledger), at 1 and 2 threads, in
+//! 2-D and 3-D.
 use grainwave_dem::contact::NormalModel;
 use grainwave_dem::contact::tangential::TangentialModel;
 use grainwave_dem::{
@@ -272,4 +273,72 @@ fn bad_checkpoints_are_refused_with_the_reason() {
         b
     });
     assert!(e.contains("friction"), "{e}");
+}
+
+/// Frictional spheres in a closed box (fixed walls on every face) under gravity, shaken.
+fn frictional_spheres() -> SystemBuilder<3> {
+    let r = 2e-3;
+    let n = 4;
+    let mut b = SystemBuilder::<3>::new();
+    let s = b.add_species(Species {
+        name: "s".into(),
+        shape: Shape::Sphere,
+        material: soft(),
+    });
+    let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(5);
+    for k in 0..n {
+        for j in 0..n {
+            for i in 0..n {
+                let x = [i, j, k].map(|q| r * 1.1 + q as f64 * 1.97 * r);
+                let v = [0; 3].map(|_| rng.random_range(-0.3..0.3));
+                b.add_particle(x, v, r * rng.random_range(0.9..1.0), s, None);
+            }
+        }
+    }
+    let side = 2.0 * r * 0.05 + n as f64 * 1.97 * r;
+    for c in 0..3 {
+        let lo = [0.0; 3];
+        let mut hi = [0.0; 3];
+        hi[c] = side;
+        let mut nlo = [0.0; 3];
+        nlo[c] = -1.0;
+        let mut nhi = [0.0; 3];
+        nhi[c] = 1.0;
+        b.add_wall(Wall::new(format!("lo{c}"), lo, nlo, WallMotion::Fixed, None).unwrap());
+        b.add_wall(Wall::new(format!("hi{c}"), hi, nhi, WallMotion::Fixed, None).unwrap());
+    }
+    b.gravity([0.0, 0.0, -9.81])
+        .contact(NormalModel::Hertz, 0.6)
+        .tangential(
+            TangentialModel::Mindlin {
+                friction: 0.4,
+                damping_ratio: 0.2,
+            },
+            None,
+        )
+        .dt(5e-7);
+    b
+}
+
+#[test]
+fn frictional_spheres_in_3d_resume_bit_for_bit() {
+    let (n, m) = (3000, 3000);
+    let mut straight = frictional_spheres().build().unwrap();
+    steps3(&mut straight, n + m);
+    let mut first = frictional_spheres().build().unwrap();
+    steps3(&mut first, n);
+    let mid = first.checkpoint();
+    let mut resumed = frictional_spheres().build().unwrap();
+    resumed.restore(&mid).unwrap();
+    steps3(&mut resumed, m);
+    assert_bitwise(&straight.checkpoint(), &resumed.checkpoint());
+    let loaded = f64s(&mid, "history_a").iter().filter(|a| **a != 0.0).count();
+    assert!(loaded > 20, "{loaded} loaded springs");
+    assert!(f64s(&mid, "angular_velocity_x").iter().any(|w| *w != 0.0));
+}
+
+fn steps3(sys: &mut System<3>, n: u64) {
+    for _ in 0..n {
+        sys.step().unwrap();
+    }
 }
