@@ -169,6 +169,7 @@ pub fn run(e: grainwave::RunError) -> PyErr {
             help.map(|h| h.replace("--force", "force=True")),
         ),
         E::Interrupted { step } => RunInterrupted::new_err(format!("interrupted at step {step}")),
+        E::Restart { .. } => PyValueError::new_err(with_help(e.to_string(), help.as_deref())),
     }
 }
 
