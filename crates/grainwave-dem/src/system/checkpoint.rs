@@ -13,11 +13,10 @@
 //! must be built from the same scenario ([`System::restore`] checks what it can).
 //!
 //! The checkpoint is a table of named one-dimensional arrays ([`CheckpointArray`]); vector
-//! quantities have one array per component (`position_0`, `position_1`, ...).
+//! quantities have one array per component (`position_x`, `position_y`, ...).
 //! `grainwave_io::checkpoint` writes it as a `.npz` archive.
 use super::System;
 use crate::DemError;
-use crate::forces::ContactRecord;
 use crate::forces::frictional::History;
 use std::collections::BTreeMap;
 
@@ -79,11 +78,11 @@ pub struct Checkpoint {
     pub arrays: BTreeMap<String, CheckpointArray>,
 }
 
-fn bad(name: &str, message: impl Into<String>) -> DemError {
+pub(super) fn bad(name: &str, message: impl Into<String>) -> DemError {
     DemError::invalid(format!("checkpoint array `{name}`"), message)
 }
 
-fn mismatch(what: &str, message: impl Into<String>) -> DemError {
+pub(super) fn mismatch(what: &str, message: impl Into<String>) -> DemError {
     DemError::invalid(
         format!("checkpoint ({what})"),
         format!(
@@ -93,20 +92,20 @@ fn mismatch(what: &str, message: impl Into<String>) -> DemError {
     )
 }
 
-const AXES: [&str; 3] = ["x", "y", "z"];
+pub(super) const AXES: [&str; 3] = ["x", "y", "z"];
 
 impl Checkpoint {
-    fn get(&self, name: &str) -> Result<&CheckpointArray, DemError> {
+    pub(super) fn get(&self, name: &str) -> Result<&CheckpointArray, DemError> {
         self.arrays
             .get(name)
             .ok_or_else(|| bad(name, "missing (the file is not a complete grainwave checkpoint)"))
     }
 
-    fn has(&self, name: &str) -> bool {
+    pub(super) fn has(&self, name: &str) -> bool {
         self.arrays.contains_key(name)
     }
 
-    fn f64s(&self, name: &str, len: Option<usize>) -> Result<&[f64], DemError> {
+    pub(super) fn f64s(&self, name: &str, len: Option<usize>) -> Result<&[f64], DemError> {
         let v = match self.get(name)? {
             CheckpointArray::F64(v) => v,
             other => return Err(bad(name, format!("is {}, expected float64", other.type_name()))),
@@ -122,7 +121,7 @@ impl Checkpoint {
         Ok(v)
     }
 
-    fn bounds(&self, name: &str, len: usize) -> Result<Vec<f64>, DemError> {
+    pub(super) fn bounds(&self, name: &str, len: usize) -> Result<Vec<f64>, DemError> {
         match self.get(name)? {
             CheckpointArray::F64(v) if v.len() != len => {
                 Err(bad(name, format!("has {} values, expected {len}", v.len())))
@@ -133,11 +132,11 @@ impl Checkpoint {
         }
     }
 
-    fn scalar(&self, name: &str) -> Result<f64, DemError> {
+    pub(super) fn scalar(&self, name: &str) -> Result<f64, DemError> {
         Ok(self.f64s(name, Some(1))?[0])
     }
 
-    fn u64s(&self, name: &str, len: Option<usize>) -> Result<&[u64], DemError> {
+    pub(super) fn u64s(&self, name: &str, len: Option<usize>) -> Result<&[u64], DemError> {
         match self.get(name)? {
             CheckpointArray::U64(v) if len.is_none_or(|n| n == v.len()) => Ok(v),
             CheckpointArray::U64(v) => Err(bad(name, format!("has {} values, expected {len:?}", v.len()))),
@@ -145,7 +144,7 @@ impl Checkpoint {
         }
     }
 
-    fn u32s(&self, name: &str, len: Option<usize>) -> Result<&[u32], DemError> {
+    pub(super) fn u32s(&self, name: &str, len: Option<usize>) -> Result<&[u32], DemError> {
         match self.get(name)? {
             CheckpointArray::U32(v) if len.is_none_or(|n| n == v.len()) => Ok(v),
             CheckpointArray::U32(v) => Err(bad(
@@ -156,7 +155,7 @@ impl Checkpoint {
         }
     }
 
-    fn flag(&self, name: &str) -> Result<bool, DemError> {
+    pub(super) fn flag(&self, name: &str) -> Result<bool, DemError> {
         match self.get(name)? {
             CheckpointArray::Bool(v) if v.len() == 1 => Ok(v[0]),
             other => Err(bad(
@@ -166,7 +165,7 @@ impl Checkpoint {
         }
     }
 
-    fn strings(&self, name: &str) -> Result<&[String], DemError> {
+    pub(super) fn strings(&self, name: &str) -> Result<&[String], DemError> {
         match self.get(name)? {
             CheckpointArray::Str(v) => Ok(v),
             other => Err(bad(name, format!("is {}, expected str", other.type_name()))),
@@ -228,7 +227,7 @@ impl Checkpoint {
         self.put_f64(format!("{prefix}_a"), h.a.clone());
     }
 
-    fn history<const D: usize>(&self, prefix: &str, len: usize) -> Result<History<D>, DemError> {
+    pub(super) fn history<const D: usize>(&self, prefix: &str, len: usize) -> Result<History<D>, DemError> {
         let a = self.f64s(&format!("{prefix}_a"), Some(len))?.to_vec();
         let mut ft = vec![[0.0; D]; len];
         for c in 0..D {
@@ -246,7 +245,7 @@ impl Checkpoint {
         }
     }
 
-    fn tangential(&self, prefix: &str) -> Result<Vec<[f64; 3]>, DemError> {
+    pub(super) fn tangential(&self, prefix: &str) -> Result<Vec<[f64; 3]>, DemError> {
         let x = self.f64s(&format!("{prefix}_x"), None)?;
         let mut out = vec![[0.0; 3]; x.len()];
         for k in 0..3 {
@@ -407,303 +406,5 @@ impl<const D: usize> System<D> {
             }
         }
         cp
-    }
-
-    /// Continues from `cp` on this system, which must be built from the same scenario (same
-    /// particle count, walls, laws, time step, box periodicity): afterwards the system steps
-    /// exactly as the one `cp` was taken from. Errors name the checkpoint array or the
-    /// quantity that does not match; on error the system may be partly overwritten.
-    pub fn restore(&mut self, cp: &Checkpoint) -> Result<(), DemError> {
-        let format = cp.format()?;
-        if format != CHECKPOINT_FORMAT {
-            return Err(bad(
-                "format",
-                format!("is \"{format}\"; this grainwave reads \"{CHECKPOINT_FORMAT}\""),
-            ));
-        }
-        let d = cp.dimension()?;
-        if d != D {
-            return Err(mismatch(
-                "dimension",
-                format!("the checkpoint is {d}-D, the scenario {D}-D"),
-            ));
-        }
-        let n = self.particles.len();
-        let n_cp = cp.particle_count()?;
-        if n_cp != n {
-            return Err(mismatch(
-                "particles",
-                format!("the checkpoint holds {n_cp} particles, the scenario builds {n}"),
-            ));
-        }
-        let dt = cp.dt_s()?;
-        if dt.to_bits() != self.dt.to_bits() {
-            return Err(mismatch(
-                "simulation.timestep",
-                format!(
-                    "the checkpoint's time step is {dt:e} s, the scenario's {:e} s",
-                    self.dt
-                ),
-            ));
-        }
-        let skin = cp.scalar("skin_m")?;
-        if skin.to_bits() != self.neighbors.skin.to_bits() {
-            return Err(mismatch(
-                "neighbor.skin",
-                format!(
-                    "the checkpoint's Verlet skin is {skin:e} m, the scenario's {:e} m",
-                    self.neighbors.skin
-                ),
-            ));
-        }
-        let names = cp.strings("wall_names")?;
-        let mine: Vec<&str> = self.walls.iter().map(|w| w.name.as_str()).collect();
-        if names.len() != mine.len() || names.iter().zip(&mine).any(|(a, b)| a != b) {
-            return Err(mismatch(
-                "walls",
-                format!("the checkpoint has walls {names:?}, the scenario {mine:?}"),
-            ));
-        }
-        let friction = cp.flag("friction")?;
-        if friction != self.history.is_some() {
-            return Err(mismatch(
-                "contact.tangential",
-                format!(
-                    "the checkpoint was taken {} friction, the scenario runs {} it",
-                    if friction { "with" } else { "without" },
-                    if self.history.is_some() { "with" } else { "without" }
-                ),
-            ));
-        }
-        let record = cp.flag("record")?;
-        if record != self.record.is_some() {
-            return Err(mismatch(
-                "contact records",
-                format!(
-                    "the checkpointed run {} per-contact records, this one {} (they select the force kernel): keep the same [[sensors]], [front] and output.network",
-                    if record { "kept" } else { "did not keep" },
-                    if self.record.is_some() { "does" } else { "does not" }
-                ),
-            ));
-        }
-        let rotation = cp.flag("rotation")?;
-        if rotation != self.particles.rot.is_some() {
-            return Err(mismatch(
-                "rotation",
-                "the checkpoint and the scenario differ in whether particles rotate",
-            ));
-        }
-        let nw = self.walls.len();
-        // particles: everything but the positions first
-        let species = match cp.get("species")? {
-            CheckpointArray::U16(v) if v.len() == n => v.clone(),
-            other => {
-                return Err(bad(
-                    "species",
-                    format!("expected {n} uint16, found {} {}", other.len(), other.type_name()),
-                ));
-            }
-        };
-        if let Some(i) = species.iter().position(|&s| s as usize >= self.species.len()) {
-            return Err(mismatch(
-                "species",
-                format!(
-                    "particle slot {i} has species {}, the scenario defines {}",
-                    species[i],
-                    self.species.len()
-                ),
-            ));
-        }
-        let radius = cp.f64s("radius", Some(n))?.to_vec();
-        if let Some(i) = radius.iter().position(|&r| r <= 0.0) {
-            return Err(bad("radius", format!("value {i} is {} (must be > 0)", radius[i])));
-        }
-        let mut pos: [Vec<f64>; D] = std::array::from_fn(|_| Vec::new());
-        let mut ref_pos: [Vec<f64>; D] = std::array::from_fn(|_| Vec::new());
-        {
-            let p = &mut self.particles;
-            for c in 0..D {
-                let a = AXES[c];
-                pos[c] = cp.f64s(&format!("position_{a}"), Some(n))?.to_vec();
-                ref_pos[c] = cp.f64s(&format!("reference_position_{a}"), Some(n))?.to_vec();
-                p.vel[c] = cp.f64s(&format!("velocity_{a}"), Some(n))?.to_vec();
-                p.force[c] = cp.f64s(&format!("force_{a}"), Some(n))?.to_vec();
-            }
-            p.mass = cp.f64s("mass", Some(n))?.to_vec();
-            p.inv_mass = cp.f64s("inv_mass", Some(n))?.to_vec();
-            p.radius = radius;
-            p.species = species;
-            p.id = cp.u32s("id", Some(n))?.to_vec();
-            if let Some(r) = p.rot.as_mut() {
-                for k in 0..3 {
-                    let w = cp.f64s(&format!("angular_velocity_{}", AXES[k]), None)?;
-                    let t = cp.f64s(&format!("torque_{}", AXES[k]), None)?;
-                    if w.len() != r.omega[k].len() || t.len() != r.torque[k].len() {
-                        return Err(bad(
-                            &format!("angular_velocity_{}", AXES[k]),
-                            format!("has {} values, expected {}", w.len(), r.omega[k].len()),
-                        ));
-                    }
-                    r.omega[k] = w.to_vec();
-                    r.torque[k] = t.to_vec();
-                }
-                r.inertia = cp.f64s("inertia", Some(n))?.to_vec();
-                r.inv_inertia = cp.f64s("inv_inertia", Some(n))?.to_vec();
-            }
-            p.pos = ref_pos.clone();
-        }
-        self.fixed = (0..n).filter(|&i| self.particles.inv_mass[i] == 0.0).collect();
-        self.r_min = self.particles.min_radius();
-        let periodic = match cp.get("box_periodic")? {
-            CheckpointArray::Bool(v) if v.len() == D => v.clone(),
-            other => {
-                return Err(bad(
-                    "box_periodic",
-                    format!("expected {D} bool, found {} {}", other.len(), other.type_name()),
-                ));
-            }
-        };
-        if periodic != self.simbox.periodic {
-            return Err(mismatch(
-                "box.periodic",
-                format!(
-                    "the checkpoint's periodic axes are {periodic:?}, the scenario's {:?}",
-                    self.simbox.periodic
-                ),
-            ));
-        }
-        // open axes are unbounded (±∞)
-        let lo = cp.bounds("box_lo", D)?;
-        let hi = cp.bounds("box_hi", D)?;
-        self.simbox.lo.copy_from_slice(&lo);
-        self.simbox.hi.copy_from_slice(&hi);
-        // walls at their reference points, to rebuild the lists of the last build
-        let mut wall_ref = vec![[0.0; D]; nw];
-        for c in 0..D {
-            let r = cp.f64s(&format!("wall_reference_{}", AXES[c]), Some(nw))?;
-            for (w, x) in wall_ref.iter_mut().zip(r) {
-                w[c] = *x;
-            }
-        }
-        for (w, r) in self.walls.iter_mut().zip(&wall_ref) {
-            w.point = *r;
-        }
-        self.neighbors
-            .build(&self.particles, &self.walls, &self.simbox, &self.laws)?;
-        let start = cp.u32s("pair_start", Some(n + 1))?;
-        let j = cp.u32s("pair_j", None)?;
-        if start != self.neighbors.pairs.start.as_slice() || j != self.neighbors.pairs.j.as_slice() {
-            return Err(mismatch(
-                "neighbour list",
-                "the pair list rebuilt from the checkpoint's reference positions differs from the stored one (another grainwave version or scenario?)",
-            ));
-        }
-        for (k, l) in self.neighbors.walls.iter().enumerate() {
-            let name = format!("wall_{k}_list");
-            if cp.u32s(&name, None)? != l.i.as_slice() {
-                return Err(mismatch(
-                    "neighbour list",
-                    format!(
-                        "the candidate list of wall `{}` differs from the stored one",
-                        self.walls[k].name
-                    ),
-                ));
-            }
-        }
-        let builds = cp.u64s("neighbor_builds", Some(1))?[0];
-        self.neighbors.builds = builds;
-        self.ref_pos = ref_pos;
-        self.ref_wall = wall_ref;
-        self.particles.pos = pos;
-        // wall motion state
-        for c in 0..D {
-            let a = AXES[c];
-            let point = cp.f64s(&format!("wall_point_{a}"), Some(nw))?;
-            let point0 = cp.f64s(&format!("wall_point0_{a}"), Some(nw))?;
-            let vel = cp.f64s(&format!("wall_velocity_{a}"), Some(nw))?;
-            let force = cp.f64s(&format!("wall_force_{a}"), Some(nw))?;
-            for (k, w) in self.walls.iter_mut().enumerate() {
-                w.point[c] = point[k];
-                w.point0[c] = point0[k];
-                w.velocity[c] = vel[k];
-                w.force[c] = force[k];
-            }
-        }
-        let speed = cp.f64s("wall_speed_n", Some(nw))?;
-        let stiffness = cp.f64s("wall_stiffness", Some(nw))?;
-        for (k, w) in self.walls.iter_mut().enumerate() {
-            w.speed_n = speed[k];
-            w.stiffness = stiffness[k];
-        }
-        // contact state
-        if self.history.is_some() {
-            self.history = Some(cp.history("history", self.neighbors.pairs.len())?);
-            for k in 0..nw {
-                self.wall_history[k] =
-                    cp.history(&format!("wall_{k}_history"), self.neighbors.walls[k].i.len())?;
-            }
-        }
-        if self.record.is_some() {
-            let counts = cp.u64s("record_walls", Some(3))?;
-            if counts.iter().any(|&c| c as usize > nw) {
-                return Err(bad(
-                    "record_walls",
-                    format!("{counts:?}: more walls than the {nw} walls"),
-                ));
-            }
-            let np = self.neighbors.pairs.len();
-            let mut r = ContactRecord {
-                pair_overlap: cp.f64s("record_pair_overlap", Some(np))?.to_vec(),
-                pair_force: cp.f64s("record_pair_force", Some(np))?.to_vec(),
-                pair_tangential: cp.tangential("record_pair_tangential")?,
-                ..Default::default()
-            };
-            for k in 0..counts[0] as usize {
-                r.wall_overlap
-                    .push(cp.f64s(&format!("record_wall_{k}_overlap"), None)?.to_vec());
-            }
-            for k in 0..counts[1] as usize {
-                r.wall_force
-                    .push(cp.f64s(&format!("record_wall_{k}_force"), None)?.to_vec());
-            }
-            for k in 0..counts[2] as usize {
-                r.wall_tangential
-                    .push(cp.tangential(&format!("record_wall_{k}_tangential"))?);
-            }
-            self.record = Some(r);
-        }
-        if cp.flag("remapped")? {
-            self.pair_map = Some(cp.u32s("pair_remap", None)?.to_vec());
-            let mut maps = Vec::with_capacity(nw);
-            for k in 0..nw {
-                let name = format!("wall_{k}_remap");
-                if cp.has(&name) {
-                    maps.push(cp.u32s(&name, None)?.to_vec());
-                }
-            }
-            self.wall_maps = Some(maps);
-        } else {
-            self.pair_map = None;
-            self.wall_maps = None;
-        }
-        // totals, energies, clock
-        let t = cp.f64s("force_totals", Some(4))?;
-        self.totals.elastic_energy_j = t[0];
-        self.totals.damping_power_w = t[1];
-        self.totals.wall_power_w = t[2];
-        self.totals.max_overlap_m = t[3];
-        self.totals.escaped = None;
-        self.kinetic_j = cp.scalar("kinetic_j")?;
-        let l = cp.f64s("ledger_j", Some(3))?;
-        self.ledger.initial_j = l[0];
-        self.ledger.work_in_j = l[1];
-        self.ledger.dissipated_j = l[2];
-        let b = cp.f64s("displacement_bounds_m", Some(2))?;
-        self.disp_bound = b[0];
-        self.wall_bound = b[1];
-        self.numerical_damping = cp.scalar("numerical_damping")?;
-        self.time = cp.time_s()?;
-        self.step_count = cp.step_count()?;
-        Ok(())
     }
 }

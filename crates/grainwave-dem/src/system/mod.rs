@@ -4,11 +4,13 @@
 //! - [`step`]: the time step (velocity Verlet or forward Euler, with rotation, free and
 //!   servo walls, gravity profiles and optional numerical damping).
 //! - [`dispatch`]: picks the force loops for the laws (chain, generic, frictional).
+//! - `checkpoint` / `restore`: [`Checkpoint`]s that continue a run bit for bit.
 
 mod builder;
 mod checkpoint;
 mod deform;
 mod dispatch;
+mod restore;
 mod step;
 mod timescales;
 
