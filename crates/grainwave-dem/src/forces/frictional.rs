@@ -232,7 +232,7 @@ pub fn pair_forces_frictional<const D: usize, L: LawKernel, const DAMP: bool, co
                 d[c] = dc;
                 r2 += dc * dc;
             }
-            let rs = list.rsum[q];
+            let rs = list.radius_sum(q, i, j, radius);
             if r2 >= rs * rs {
                 if hist.a[q] > 0.0 {
                     let kind = if L::MIXED { list.kind[q] } else { L::KIND };

@@ -91,7 +91,7 @@ pub fn pair_forces<const D: usize, L: LawKernel, const DAMP: bool, const RECORD:
                 d[c] = dc;
                 r2 += dc * dc;
             }
-            let rs = list.rsum[q];
+            let rs = list.radius_sum(q, i, j, &p.radius);
             if r2 >= rs * rs {
                 if RECORD {
                     rec.pair_overlap[q] = rs - r2.sqrt();

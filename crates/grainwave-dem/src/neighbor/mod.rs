@@ -20,7 +20,8 @@ pub struct PairList {
     pub k: Vec<f64>,
     /// damping coefficient per pair (empty when the laws are undamped)
     pub damp: Vec<f64>,
-    /// sum of radii per pair [m]
+    /// sum of radii per pair [m], stored only for 1-D lists and chains, whose kernels read
+    /// it per pair (empty otherwise: use [`PairList::radius_sum`])
     pub rsum: Vec<f64>,
     /// law kind per pair ([`crate::contact::PairKind`] as u8; empty when all pairs share one)
     pub kind: Vec<u8>,
@@ -38,6 +39,8 @@ pub struct Stored {
     pub kind: bool,
     /// tangential stiffness
     pub kt: bool,
+    /// sums of radii
+    pub rsum: bool,
 }
 
 impl Stored {
@@ -47,6 +50,7 @@ impl Stored {
             damp: laws.is_damped(),
             kind: laws.uniform_kind().is_none(),
             kt: laws.tangential().is_active(),
+            rsum: false,
         }
     }
 }
@@ -76,7 +80,9 @@ impl PairList {
 
     fn push(&mut self, j: u32, rsum: f64, c: PairCoeff) {
         self.j.push(j);
-        self.rsum.push(rsum);
+        if self.stored.rsum {
+            self.rsum.push(rsum);
+        }
         self.k.push(c.k);
         if self.stored.damp {
             self.damp.push(c.damp);
@@ -86,6 +92,18 @@ impl PairList {
         }
         if self.stored.kt {
             self.kt.push(c.kt);
+        }
+    }
+
+    /// The sum of radii of pair `q`, between `i` and `j` (`radius`: the particles' radii):
+    /// the stored value where the list keeps one, else `radius[i] + radius[j]`, the same
+    /// number.
+    #[inline(always)]
+    pub fn radius_sum(&self, q: usize, i: usize, j: usize, radius: &[f64]) -> f64 {
+        if self.rsum.len() == self.j.len() {
+            self.rsum[q]
+        } else {
+            radius[i] + radius[j]
         }
     }
 
@@ -255,7 +273,15 @@ impl<const D: usize> NeighborList<D> {
             }
         }
         let pairs = &mut self.pairs;
-        pairs.clear(n, Stored::for_laws(laws));
+        // sums of radii per pair only in 1-D (the chain kernels read them; 2-D/3-D kernels
+        // take them from the radii, which saves 8 bytes per pair)
+        pairs.clear(
+            n,
+            Stored {
+                rsum: D == 1,
+                ..Stored::for_laws(laws)
+            },
+        );
         // In 1-D, beads sorted along the line can only ever touch their neighbours (bead i
         // touching i + 2 would need bead i + 1 squeezed through): the list is the chain itself.
         let sorted_line = D == 1 && !bx.periodic[0] && p.pos[0].windows(2).all(|w| w[0] <= w[1]);
@@ -345,6 +371,15 @@ impl<const D: usize> NeighborList<D> {
             && bx.periodic.iter().all(|p| !p)
             && pl.len() == n - 1
             && (0..n - 1).all(|i| pl.start[i] as usize == i && pl.j[i] as usize == i + 1);
+        if self.chain && self.pairs.rsum.len() != self.pairs.len() {
+            // a 2-D/3-D chain: its kernel reads the sums of radii per pair
+            let pl = &mut self.pairs;
+            pl.rsum.clear();
+            pl.rsum.extend((0..n - 1).map(|i| p.radius[i] + p.radius[i + 1]));
+        } else if !self.chain && D > 1 {
+            self.pairs.rsum.shrink_to_fit();
+        }
+        let pl = &self.pairs;
         // the chain kernel's scratch, one value per pair (nothing for other lists)
         self.scratch.clear();
         if self.chain {

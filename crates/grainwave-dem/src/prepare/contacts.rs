@@ -71,7 +71,7 @@ pub fn contacts<const D: usize>(sys: &System<D>) -> Vec<Contact<D>> {
             let j = list.j[q] as usize;
             let d: [f64; D] = std::array::from_fn(|c| min_image(p.pos[c][i] - p.pos[c][j], l[c], il[c]));
             let r = crate::vector::norm(&d);
-            let delta = list.rsum[q] - r;
+            let delta = list.radius_sum(q, i, j, &p.radius) - r;
             if !(delta > 0.0) || r == 0.0 {
                 continue;
             }

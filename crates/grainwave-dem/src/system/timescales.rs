@@ -79,7 +79,12 @@ impl<const D: usize> System<D> {
                     .sum();
                 let m = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
                 let kind = uniform.unwrap_or_else(|| list.kind[q]);
-                see(kind, list.k[q], m, list.rsum[q] - r2.sqrt());
+                see(
+                    kind,
+                    list.k[q],
+                    m,
+                    list.radius_sum(q, i, j, &p.radius) - r2.sqrt(),
+                );
             }
         }
         for (w, wl) in self.walls.iter().zip(&self.neighbors.walls) {

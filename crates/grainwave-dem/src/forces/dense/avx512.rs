@@ -1,11 +1,20 @@
-//! The eight-lane kernel (AVX-512F/VL, selected at run time): see [`super`]. Most particles
-//! have at most eight partners in the half list, so one block of eight lanes covers them.
+//! The eight-lane kernel (AVX-512F/VL, selected at run time): see [`super`].
+//!
+//! Unlike the four-lane kernel, it does not take the pairs particle by particle: it runs
+//! over the chunk's half list in flat blocks of eight consecutive pairs (which may belong to
+//! several particles `i`), gathers both records of each pair, and adds each pair's force to
+//! `i` and subtracts it from `j` in pair order. Every block has the same shape (all eight
+//! lanes used, a fixed sequence of loads and stores, the minimum image applied to every
+//! lane: it is exactly `d` itself when `|d| < L/2`), so the loop has no data-dependent
+//! branch; only the chunk's last block has masked lanes (they use slot `a` for both
+//! partners and carry a zero force). The per-pair `i` comes from
+//! [`super::DenseWorkspace`].
 use super::{Ctx, Rec4, SimdLaw};
 use std::arch::x86_64::*;
 
 #[inline(always)]
-unsafe fn ld(r: &Rec4) -> __m256d {
-    unsafe { _mm256_load_pd(r.0.as_ptr()) }
+unsafe fn ld(r: *const Rec4) -> __m256d {
+    unsafe { _mm256_load_pd(r as *const f64) }
 }
 
 /// Minimum image, `d − L·round(d/L)` (ties to even), as [`crate::simbox::min_image`].
@@ -18,51 +27,12 @@ unsafe fn min_image(d: __m512d, l: __m512d, il: __m512d) -> __m512d {
     }
 }
 
-/// Running sums of one chunk.
-struct Acc {
-    energy: __m512d,
-    max_ov: __m512d,
-}
-
-/// One block of up to eight pairs `q..q + m` of particle `i` (1 ≤ `m` ≤ 8); masked lanes
-/// use `i` itself and carry a zero force. Returns the block's force on `i`, summed in pair
-/// order.
+/// x, y, z, r of the eight records `idx` (in lane order).
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
-unsafe fn block<L: SimdLaw, const WRAP: bool>(
-    ctx: &Ctx<'_>,
-    i: usize,
-    q: usize,
-    m: usize,
-    pi: [__m512d; 4],
-    fi: __m256d,
-    acc: &mut Acc,
-    a: usize,
-    end: usize,
-    force: &mut [Rec4],
-    remote_j: &mut Vec<u32>,
-    remote_f: &mut Vec<Rec4>,
-) -> __m256d {
+unsafe fn gather(pos: *const Rec4, idx: &[u32; 8]) -> [__m512d; 4] {
     unsafe {
-        let pos = ctx.pos;
-        let (js, ks) = (&ctx.list.j, &ctx.list.k);
-        let valid: __mmask8 = if m >= 8 { 0xff } else { ((1u32 << m) - 1) as u8 };
-        // partners (masked lanes: i itself), their stiffness (masked lanes: 0)
-        let jv = _mm256_mask_loadu_epi32(
-            _mm256_set1_epi32(i as i32),
-            valid,
-            js.as_ptr().add(q) as *const i32,
-        );
-        let k = _mm512_maskz_loadu_pd(valid, ks.as_ptr().add(q));
-        let mut idx = [0u32; 8];
-        _mm256_storeu_si256(idx.as_mut_ptr() as *mut __m256i, jv);
-        let n = pos.len();
-        let rec = |t: usize| {
-            let j = idx[t] as usize;
-            assert!(j < n);
-            ld(pos.get_unchecked(j))
-        };
-        // [P0|P2] [P1|P3] [P4|P6] [P5|P7] → x, y, z, r of the eight partners, in pair order
+        let rec = |t: usize| ld(pos.add(idx[t] as usize));
+        // [P0|P2] [P1|P3] [P4|P6] [P5|P7] → x, y, z, r
         let z02 = _mm512_insertf64x4::<1>(_mm512_castpd256_pd512(rec(0)), rec(2));
         let z13 = _mm512_insertf64x4::<1>(_mm512_castpd256_pd512(rec(1)), rec(3));
         let z46 = _mm512_insertf64x4::<1>(_mm512_castpd256_pd512(rec(4)), rec(6));
@@ -71,25 +41,57 @@ unsafe fn block<L: SimdLaw, const WRAP: bool>(
         let b0 = _mm512_unpackhi_pd(z02, z13); // (y0 y1)(r0 r1)(y2 y3)(r2 r3)
         let a1 = _mm512_unpacklo_pd(z46, z57);
         let b1 = _mm512_unpackhi_pd(z46, z57);
-        let xj = _mm512_shuffle_f64x2::<0x88>(a0, a1);
-        let zj = _mm512_shuffle_f64x2::<0xdd>(a0, a1);
-        let yj = _mm512_shuffle_f64x2::<0x88>(b0, b1);
-        let rj = _mm512_shuffle_f64x2::<0xdd>(b0, b1);
-        let mut dx = _mm512_sub_pd(pi[0], xj);
-        let mut dy = _mm512_sub_pd(pi[1], yj);
-        let mut dz = _mm512_sub_pd(pi[2], zj);
-        if WRAP {
-            let lv = [0, 1, 2].map(|c| _mm512_set1_pd(ctx.l[c]));
-            let ilv = [0, 1, 2].map(|c| _mm512_set1_pd(ctx.il[c]));
-            dx = min_image(dx, lv[0], ilv[0]);
-            dy = min_image(dy, lv[1], ilv[1]);
-            dz = min_image(dz, lv[2], ilv[2]);
-        }
+        [
+            _mm512_shuffle_f64x2::<0x88>(a0, a1),
+            _mm512_shuffle_f64x2::<0x88>(b0, b1),
+            _mm512_shuffle_f64x2::<0xdd>(a0, a1),
+            _mm512_shuffle_f64x2::<0xdd>(b0, b1),
+        ]
+    }
+}
+
+/// Running sums and loop constants of one chunk.
+struct Acc {
+    energy: __m512d,
+    max_ov: __m512d,
+    l: [__m512d; 3],
+    il: [__m512d; 3],
+}
+
+/// The block of pairs `q..q + 8` (lanes outside `valid` masked: slot `a`, zero force).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+unsafe fn block<L: SimdLaw>(
+    ctx: &Ctx<'_>,
+    q: usize,
+    valid: __mmask8,
+    acc: &mut Acc,
+    a: usize,
+    end: usize,
+    force: *mut Rec4,
+    remote_j: &mut Vec<u32>,
+    remote_f: &mut Vec<Rec4>,
+) {
+    unsafe {
+        let pos = ctx.pos.as_ptr();
+        let fill = _mm256_set1_epi32(a as i32);
+        let jv = _mm256_mask_loadu_epi32(fill, valid, ctx.list.j.as_ptr().add(q) as *const i32);
+        let iv = _mm256_mask_loadu_epi32(fill, valid, ctx.pair_i.as_ptr().add(q) as *const i32);
+        let k = _mm512_maskz_loadu_pd(valid, ctx.list.k.as_ptr().add(q));
+        let mut jdx = [0u32; 8];
+        let mut idx = [0u32; 8];
+        _mm256_storeu_si256(jdx.as_mut_ptr() as *mut __m256i, jv);
+        _mm256_storeu_si256(idx.as_mut_ptr() as *mut __m256i, iv);
+        let [xj, yj, zj, rj] = gather(pos, &jdx);
+        let [xi, yi, zi, ri] = gather(pos, &idx);
+        let dx = min_image(_mm512_sub_pd(xi, xj), acc.l[0], acc.il[0]);
+        let dy = min_image(_mm512_sub_pd(yi, yj), acc.l[1], acc.il[1]);
+        let dz = min_image(_mm512_sub_pd(zi, zj), acc.l[2], acc.il[2]);
         let r2 = _mm512_add_pd(
             _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
             _mm512_mul_pd(dz, dz),
         );
-        let rs = _mm512_add_pd(pi[3], rj);
+        let rs = _mm512_add_pd(ri, rj);
         let rs2 = _mm512_mul_pd(rs, rs);
         let touch = _mm512_mask_cmp_pd_mask::<_CMP_LT_OQ>(valid, r2, rs2);
         // lanes without contact: r² = rs², δ = 0, zero force
@@ -127,23 +129,24 @@ unsafe fn block<L: SimdLaw, const WRAP: bool>(
             _mm512_extractf64x4_pd::<1>(r46),
             _mm512_extractf64x4_pd::<1>(r57),
         ];
-        let mut fi = fi;
-        let m = m.min(8);
+        // relative to the chunk's first slot; i is always in the chunk
+        let f0 = force.wrapping_sub(a);
         let top = _mm256_reduce_max_epu32(jv) as usize;
         if top < end {
-            for t in 0..m {
-                // the pair order of the generic loop: the sum on i, partner by partner
-                fi = _mm256_add_pd(fi, per[t]);
-                let dst = force.get_unchecked_mut(idx[t] as usize - a);
-                _mm256_store_pd(dst.0.as_mut_ptr(), _mm256_sub_pd(ld(dst), per[t]));
+            for t in 0..8 {
+                let di = f0.wrapping_add(idx[t] as usize);
+                _mm256_store_pd(di as *mut f64, _mm256_add_pd(ld(di), per[t]));
+                let dj = f0.wrapping_add(jdx[t] as usize);
+                _mm256_store_pd(dj as *mut f64, _mm256_sub_pd(ld(dj), per[t]));
             }
         } else {
-            for t in 0..m {
-                fi = _mm256_add_pd(fi, per[t]);
-                let j = idx[t] as usize;
+            for t in 0..8 {
+                let di = f0.wrapping_add(idx[t] as usize);
+                _mm256_store_pd(di as *mut f64, _mm256_add_pd(ld(di), per[t]));
+                let j = jdx[t] as usize;
                 if j < end {
-                    let dst = &mut force[j - a];
-                    _mm256_store_pd(dst.0.as_mut_ptr(), _mm256_sub_pd(ld(dst), per[t]));
+                    let dj = f0.wrapping_add(j);
+                    _mm256_store_pd(dj as *mut f64, _mm256_sub_pd(ld(dj), per[t]));
                 } else {
                     let mut rec = Rec4::default();
                     _mm256_store_pd(rec.0.as_mut_ptr(), per[t]);
@@ -152,11 +155,10 @@ unsafe fn block<L: SimdLaw, const WRAP: bool>(
                 }
             }
         }
-        fi
     }
 }
 
-/// 8-bit lane reduction helper: the largest of eight u32 lanes.
+/// The largest of eight u32 lanes.
 #[inline(always)]
 unsafe fn _mm256_reduce_max_epu32(v: __m256i) -> u32 {
     unsafe {
@@ -178,34 +180,27 @@ pub(super) unsafe fn chunk<L: SimdLaw>(
     remote_f: &mut Vec<Rec4>,
 ) -> (f64, f64) {
     unsafe {
-        let (pos, start) = (ctx.pos, &ctx.list.start);
-        let len = ctx.list.j.len().min(ctx.list.k.len());
-        assert!(force.len() == b - a && b < start.len() && b <= pos.len() && ctx.wrap.len() >= b);
-        assert!(start[b] as usize <= len);
+        let start = &ctx.list.start;
+        let len = ctx.list.j.len().min(ctx.list.k.len()).min(ctx.pair_i.len());
+        // ranges: the plan checked every j < n and i(q) of the pairs of slots a..b in a..b
+        assert!(force.len() == b - a && b < start.len() && b <= ctx.pos.len() && ctx.checked);
+        let (q0, q1) = (start[a] as usize, start[b] as usize);
+        assert!(q0 <= q1 && q1 <= len);
         let mut acc = Acc {
             energy: _mm512_setzero_pd(),
             max_ov: _mm512_setzero_pd(),
+            l: [0, 1, 2].map(|c| _mm512_set1_pd(ctx.l[c])),
+            il: [0, 1, 2].map(|c| _mm512_set1_pd(ctx.il[c])),
         };
-        for i in a..b {
-            let (q0, q1) = (start[i] as usize, start[i + 1] as usize);
-            if q0 >= q1 {
-                continue;
-            }
-            let p = &pos[i].0;
-            let pi = [0, 1, 2, 3].map(|c| _mm512_set1_pd(p[c]));
-            let mut fi = _mm256_setzero_pd();
-            let mut q = q0;
-            while q < q1 {
-                let m = (q1 - q).min(8);
-                fi = if ctx.wrap[i] {
-                    block::<L, true>(ctx, i, q, m, pi, fi, &mut acc, a, b, force, remote_j, remote_f)
-                } else {
-                    block::<L, false>(ctx, i, q, m, pi, fi, &mut acc, a, b, force, remote_j, remote_f)
-                };
-                q += 8;
-            }
-            let dst = &mut force[i - a];
-            _mm256_store_pd(dst.0.as_mut_ptr(), _mm256_add_pd(ld(dst), fi));
+        let fp = force.as_mut_ptr();
+        let mut q = q0;
+        while q + 8 <= q1 {
+            block::<L>(ctx, q, 0xff, &mut acc, a, b, fp, remote_j, remote_f);
+            q += 8;
+        }
+        if q < q1 {
+            let valid = ((1u32 << (q1 - q)) - 1) as __mmask8;
+            block::<L>(ctx, q, valid, &mut acc, a, b, fp, remote_j, remote_f);
         }
         let mut e = [0.0; 8];
         let mut m = [0.0; 8];

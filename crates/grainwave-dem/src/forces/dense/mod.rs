@@ -65,6 +65,10 @@ pub struct DenseWorkspace {
     out: Vec<ChunkOut>,
     /// per slot: has a pair across a periodic boundary
     wrap: Vec<bool>,
+    /// per pair: its particle `i` (the AVX-512 kernel's flat blocks; empty otherwise)
+    pair_i: Vec<u32>,
+    /// every partner `j` of the list is a slot (`j < n`), checked by the plan
+    checked: bool,
     /// (neighbour-list build, threads) the chunking was made for
     planned: Option<(u64, usize)>,
 }
@@ -84,6 +88,7 @@ impl DenseWorkspace {
     pub fn bytes(&self) -> usize {
         (self.pos.capacity() + self.force.capacity()) * 32
             + self.wrap.capacity()
+            + self.pair_i.capacity() * 4
             + self
                 .out
                 .iter()
@@ -122,6 +127,17 @@ impl DenseWorkspace {
                     break;
                 }
             }
+        }
+        self.checked = list.j.iter().all(|&j| (j as usize) < n) && list.start.len() == n + 1;
+        self.pair_i.clear();
+        if avx512() {
+            self.pair_i.reserve_exact(list.len());
+            for i in 0..n {
+                let m = (list.start[i + 1] - list.start[i]) as usize;
+                self.pair_i.extend(std::iter::repeat_n(i as u32, m));
+            }
+        } else {
+            self.pair_i.shrink_to_fit();
         }
         self.pos.resize(n, Rec4::default());
         self.force.clear();
@@ -196,6 +212,8 @@ pub fn pair_forces_dense<const D: usize, L: LawKernel + SimdLaw>(
         l: l3,
         il: il3,
         wrap: &ws.wrap,
+        pair_i: &ws.pair_i,
+        checked: ws.checked,
         avx512: avx512(),
     };
     run_chunks::<L>(&ctx, &ws.chunks, &mut ws.force, &mut ws.out, parallel);
@@ -297,6 +315,10 @@ struct Ctx<'a> {
     il: [f64; 3],
     /// per slot: has a pair across a periodic boundary
     wrap: &'a [bool],
+    /// per pair: its particle `i` (AVX-512 only)
+    pair_i: &'a [u32],
+    /// every `j` of the list is below `pos.len()` (checked by the plan)
+    checked: bool,
     /// run the AVX-512 build of the kernel
     avx512: bool,
 }
