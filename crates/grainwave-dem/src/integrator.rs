@@ -67,6 +67,82 @@ pub mod kernels {
         vmax
     }
 
+    /// Particles per leaf of [`kick_drift_blocks`] and [`kick_energy_blocks`].
+    pub const BLOCK: usize = 16384;
+
+    /// [`kick_drift`] over halves of the arrays, down to [`BLOCK`] particles, the halves on
+    /// two rayon tasks when `parallel`. The same numbers as [`kick_drift`] (every element
+    /// is updated alone; the maximum does not depend on the order).
+    #[allow(clippy::too_many_arguments)]
+    pub fn kick_drift_blocks(
+        x: &mut [f64],
+        v: &mut [f64],
+        f: &[f64],
+        inv_m: &[f64],
+        h: f64,
+        dt: f64,
+        g: f64,
+        parallel: bool,
+    ) -> f64 {
+        let n = x.len().min(v.len()).min(f.len()).min(inv_m.len());
+        if n <= BLOCK {
+            return kick_drift(x, v, f, inv_m, h, dt, g);
+        }
+        let mid = n.div_ceil(2 * BLOCK) * BLOCK;
+        let (x0, x1) = x[..n].split_at_mut(mid);
+        let (v0, v1) = v[..n].split_at_mut(mid);
+        let (f0, f1) = f[..n].split_at(mid);
+        let (m0, m1) = inv_m[..n].split_at(mid);
+        let (a, b) = if parallel {
+            rayon::join(
+                || kick_drift_blocks(x0, v0, f0, m0, h, dt, g, true),
+                || kick_drift_blocks(x1, v1, f1, m1, h, dt, g, true),
+            )
+        } else {
+            (
+                kick_drift_blocks(x0, v0, f0, m0, h, dt, g, false),
+                kick_drift_blocks(x1, v1, f1, m1, h, dt, g, false),
+            )
+        };
+        a.max(b)
+    }
+
+    /// [`kick_energy`] over halves of the arrays, down to [`BLOCK`] particles, the halves on
+    /// two rayon tasks when `parallel`; the halves' sums are added in a fixed tree that
+    /// depends only on the number of particles, so the result is the same on any number of
+    /// threads.
+    pub fn kick_energy_blocks(
+        v: &mut [f64],
+        f: &[f64],
+        inv_m: &[f64],
+        m: &[f64],
+        h: f64,
+        g: f64,
+        parallel: bool,
+    ) -> f64 {
+        let n = v.len().min(f.len()).min(inv_m.len()).min(m.len());
+        if n <= BLOCK {
+            return kick_energy(v, f, inv_m, m, h, g);
+        }
+        let mid = n.div_ceil(2 * BLOCK) * BLOCK;
+        let (v0, v1) = v[..n].split_at_mut(mid);
+        let (f0, f1) = f[..n].split_at(mid);
+        let (i0, i1) = inv_m[..n].split_at(mid);
+        let (m0, m1) = m[..n].split_at(mid);
+        let (a, b) = if parallel {
+            rayon::join(
+                || kick_energy_blocks(v0, f0, i0, m0, h, g, true),
+                || kick_energy_blocks(v1, f1, i1, m1, h, g, true),
+            )
+        } else {
+            (
+                kick_energy_blocks(v0, f0, i0, m0, h, g, false),
+                kick_energy_blocks(v1, f1, i1, m1, h, g, false),
+            )
+        };
+        a + b
+    }
+
     /// Forward Euler: x += dt·v, then v += dt(f/m + g). Returns max |v| before the kick.
     pub fn euler(x: &mut [f64], v: &mut [f64], f: &[f64], inv_m: &[f64], dt: f64, g: f64) -> f64 {
         let n = x.len().min(v.len()).min(f.len()).min(inv_m.len());
@@ -96,5 +172,47 @@ pub mod kernels {
             e += m[i] * v[i] * v[i];
         }
         e
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::kernels::*;
+
+    fn arrays(n: usize) -> [Vec<f64>; 5] {
+        let s = |k: usize| {
+            (0..n)
+                .map(|i| ((i * 7919 + k * 104729) % 1000) as f64 * 1e-3 - 0.4)
+                .collect()
+        };
+        let m: Vec<f64> = (0..n).map(|i| 1.0 + (i % 13) as f64 * 0.1).collect();
+        let inv_m = m.iter().map(|m| 1.0 / m).collect();
+        [s(0), s(1), s(2), m, inv_m]
+    }
+
+    #[test]
+    fn blocked_integration_is_the_same_on_any_number_of_threads() {
+        let n = 3 * BLOCK + 5;
+        let [x, v, f, m, inv_m] = arrays(n);
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+        // kick-drift: the same numbers as the plain loop, serial or parallel
+        let (mut x0, mut v0) = (x.clone(), v.clone());
+        let vmax0 = kick_drift(&mut x0, &mut v0, &f, &inv_m, 0.5e-3, 1e-3, -9.81);
+        for parallel in [false, true] {
+            let (mut x1, mut v1) = (x.clone(), v.clone());
+            let vmax1 = pool
+                .install(|| kick_drift_blocks(&mut x1, &mut v1, &f, &inv_m, 0.5e-3, 1e-3, -9.81, parallel));
+            assert_eq!((vmax1, &x1, &v1), (vmax0, &x0, &v0));
+        }
+        // kick-energy: serial and parallel agree bitwise, and with the plain loop to round-off
+        let mut va = v.clone();
+        let ea = kick_energy_blocks(&mut va, &f, &inv_m, &m, 0.5e-3, 1.0, false);
+        let mut vb = v.clone();
+        let eb = pool.install(|| kick_energy_blocks(&mut vb, &f, &inv_m, &m, 0.5e-3, 1.0, true));
+        assert_eq!((ea.to_bits(), &va), (eb.to_bits(), &vb));
+        let mut vc = v.clone();
+        let ec = kick_energy(&mut vc, &f, &inv_m, &m, 0.5e-3, 1.0);
+        assert_eq!(vc, va);
+        assert!((ec - ea).abs() <= 1e-12 * ec, "{ec} vs {ea}");
     }
 }

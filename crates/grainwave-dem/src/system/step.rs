@@ -20,11 +20,14 @@ impl<const D: usize> System<D> {
         }
         let mut vmax_c = [0.0f64; D];
         let vv = self.integrator == Integrator::VelocityVerlet;
+        // the integration loops on the pool's threads for large systems (same numbers on any
+        // number of threads)
+        let parallel = rayon::current_num_threads() > 1 && self.particles.len() > 2 * kernels::BLOCK;
         {
             let p = &mut self.particles;
             for c in 0..D {
                 vmax_c[c] = if vv {
-                    kernels::kick_drift(
+                    kernels::kick_drift_blocks(
                         &mut p.pos[c],
                         &mut p.vel[c],
                         &p.force[c],
@@ -32,6 +35,7 @@ impl<const D: usize> System<D> {
                         h,
                         dt,
                         g0[c],
+                        parallel,
                     )
                 } else {
                     kernels::euler(&mut p.pos[c], &mut p.vel[c], &p.force[c], &p.inv_mass, dt, g0[c])
@@ -75,7 +79,15 @@ impl<const D: usize> System<D> {
             let p = &mut self.particles;
             let hv = if vv { h } else { 0.0 };
             for c in 0..D {
-                ke += kernels::kick_energy(&mut p.vel[c], &p.force[c], &p.inv_mass, &p.mass, hv, g1[c]);
+                ke += kernels::kick_energy_blocks(
+                    &mut p.vel[c],
+                    &p.force[c],
+                    &p.inv_mass,
+                    &p.mass,
+                    hv,
+                    g1[c],
+                    parallel,
+                );
             }
             if let Some(r) = p.rot.as_mut() {
                 for &c in Rotation::components(D) {
