@@ -14,8 +14,11 @@
 //!   sum of radii comes from the records instead of the pair list;
 //! - forces accumulate in 32-byte records too (one load–subtract–store per partner, in pair
 //!   order), then are unpacked into the particles' arrays, which zeroes the records again;
-//! - each particle's pairs (`j > i`, the half list) are taken four at a time, the contact
-//!   test is a mask and lanes without contact carry a zero force: no branch per pair.
+//! - the AVX2 kernel takes each particle's pairs (`j > i`, the half list) four at a time; the
+//!   AVX-512 kernel takes flat blocks of eight consecutive pairs of the list, whatever
+//!   particles they belong to (the particle of each pair from a per-pair index made by the
+//!   plan), so every block has the same shape; in both the contact test is a mask and lanes
+//!   without contact carry a zero force: no branch per pair.
 //!
 //! Threads own contiguous ranges of slots (chunks balanced by pair count; with particles
 //! stored along a space-filling curve a chunk is a compact region). A chunk writes the forces
