@@ -171,6 +171,16 @@ pub struct NeighborList<const D: usize> {
 
 impl<const D: usize> NeighborList<D> {
     /// An empty list with the given skin [m].
+    /// Particle positions at the last build [m] (what the skin check measures from).
+    pub(crate) fn reference_positions(&self) -> &[Vec<f64>; D] {
+        &self.ref_pos
+    }
+
+    /// Wall points at the last build [m].
+    pub(crate) fn reference_walls(&self) -> &[[f64; D]] {
+        &self.ref_wall
+    }
+
     pub fn new(skin: f64) -> Self {
         NeighborList {
             pairs: PairList::default(),

@@ -328,8 +328,6 @@ impl<const D: usize> SystemBuilder<D> {
             disp_bound: 0.0,
             wall_bound: 0.0,
             r_min,
-            ref_pos: std::array::from_fn(|_| Vec::new()),
-            ref_wall: Vec::new(),
         };
         sys.rebuild()?;
         sys.pair_map = None;

@@ -259,15 +259,6 @@ impl Checkpoint {
 }
 
 impl<const D: usize> System<D> {
-    /// Stores the reference state of a neighbour-list build (called by `rebuild`).
-    pub(super) fn keep_reference(&mut self) {
-        for c in 0..D {
-            self.ref_pos[c].clear();
-            self.ref_pos[c].extend_from_slice(&self.particles.pos[c]);
-        }
-        self.ref_wall = self.walls.iter().map(|w| w.point).collect();
-    }
-
     /// Everything that decides the following steps (see [`Checkpoint`]).
     pub fn checkpoint(&self) -> Checkpoint {
         let mut cp = Checkpoint::default();
@@ -318,7 +309,10 @@ impl<const D: usize> System<D> {
             cp.put_f64(format!("position_{a}"), p.pos[c].clone());
             cp.put_f64(format!("velocity_{a}"), p.vel[c].clone());
             cp.put_f64(format!("force_{a}"), p.force[c].clone());
-            cp.put_f64(format!("reference_position_{a}"), self.ref_pos[c].clone());
+            cp.put_f64(
+                format!("reference_position_{a}"),
+                self.neighbors.reference_positions()[c].clone(),
+            );
         }
         cp.put_f64("radius", p.radius.clone());
         cp.put_f64("mass", p.mass.clone());
@@ -355,7 +349,7 @@ impl<const D: usize> System<D> {
             cp.put_f64(format!("wall_force_{a}"), w.iter().map(|w| w.force[c]).collect());
             cp.put_f64(
                 format!("wall_reference_{a}"),
-                self.ref_wall.iter().map(|r| r[c]).collect(),
+                self.neighbors.reference_walls().iter().map(|r| r[c]).collect(),
             );
         }
         cp.put_f64("wall_speed_n", w.iter().map(|w| w.speed_n).collect());

@@ -77,9 +77,6 @@ pub struct System<const D: usize> {
     disp_bound: f64,
     wall_bound: f64,
     r_min: f64,
-    /// positions and wall points at the last neighbour-list build (for checkpoints)
-    ref_pos: [Vec<f64>; D],
-    ref_wall: Vec<[f64; D]>,
 }
 
 impl<const D: usize> System<D> {
@@ -213,7 +210,6 @@ impl<const D: usize> System<D> {
         let old = want_maps.then(|| (self.neighbors.pairs.clone(), self.neighbors.walls.clone()));
         self.neighbors
             .build(&self.particles, &self.walls, &self.simbox, &self.laws)?;
-        self.keep_reference();
         if let Some((old_pairs, old_walls)) = old {
             let map = self.neighbors.pairs.map_from(&old_pairs);
             let wall_maps: Vec<Vec<u32>> = self
@@ -267,7 +263,6 @@ impl<const D: usize> System<D> {
             + self.history.as_ref().map_or(0, hist)
             + self.wall_history.iter().map(hist).sum::<usize>()
             + self.fixed.capacity() * 8
-            + self.ref_pos.iter().map(|v| v.capacity() * 8).sum::<usize>()
     }
 
     /// For each original particle index (the input order), its slot.

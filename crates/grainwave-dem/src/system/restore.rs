@@ -209,8 +209,6 @@ impl<const D: usize> System<D> {
         }
         let builds = cp.u64s("neighbor_builds", Some(1))?[0];
         self.neighbors.builds = builds;
-        self.ref_pos = ref_pos;
-        self.ref_wall = wall_ref;
         self.particles.pos = pos;
         // wall motion state
         for c in 0..D {
