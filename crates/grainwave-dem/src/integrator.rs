@@ -70,28 +70,51 @@ pub mod kernels {
     /// Particles per leaf of [`kick_drift_blocks`] and [`kick_energy_blocks`].
     pub const BLOCK: usize = 16384;
 
-    /// [`kick_drift`] over halves of the arrays, down to [`BLOCK`] particles, the halves on
-    /// two rayon tasks when `parallel`. The same numbers as [`kick_drift`] (every element
-    /// is updated alone; the maximum does not depend on the order).
+    /// Splits every slice of `s` at `mid`.
+    fn split_mut<'a, const D: usize>(
+        s: [&'a mut [f64]; D],
+        mid: usize,
+    ) -> ([&'a mut [f64]; D], [&'a mut [f64]; D]) {
+        let mut lo: [Option<&'a mut [f64]>; D] = std::array::from_fn(|_| None);
+        let mut hi: [Option<&'a mut [f64]>; D] = std::array::from_fn(|_| None);
+        for (c, s) in s.into_iter().enumerate() {
+            let (a, b) = s.split_at_mut(mid);
+            lo[c] = Some(a);
+            hi[c] = Some(b);
+        }
+        (lo.map(|s| s.expect("split")), hi.map(|s| s.expect("split")))
+    }
+
+    /// [`kick_drift`] on every component, over halves of the arrays down to [`BLOCK`]
+    /// particles, the halves on two rayon tasks when `parallel` (one parallel region for all
+    /// components). The same numbers as [`kick_drift`] per component (every element is updated
+    /// alone; the maxima do not depend on the order). Returns max |v| per component.
     #[allow(clippy::too_many_arguments)]
-    pub fn kick_drift_blocks(
-        x: &mut [f64],
-        v: &mut [f64],
-        f: &[f64],
+    pub fn kick_drift_blocks<const D: usize>(
+        x: [&mut [f64]; D],
+        v: [&mut [f64]; D],
+        f: [&[f64]; D],
         inv_m: &[f64],
         h: f64,
         dt: f64,
-        g: f64,
+        g: [f64; D],
         parallel: bool,
-    ) -> f64 {
-        let n = x.len().min(v.len()).min(f.len()).min(inv_m.len());
+    ) -> [f64; D] {
+        let n = (0..D).fold(inv_m.len(), |n, c| {
+            n.min(x[c].len()).min(v[c].len()).min(f[c].len())
+        });
         if n <= BLOCK {
-            return kick_drift(x, v, f, inv_m, h, dt, g);
+            let mut out = [0.0; D];
+            for (c, (x, v)) in x.into_iter().zip(v).enumerate() {
+                out[c] = kick_drift(&mut x[..n], &mut v[..n], &f[c][..n], &inv_m[..n], h, dt, g[c]);
+            }
+            return out;
         }
         let mid = n.div_ceil(2 * BLOCK) * BLOCK;
-        let (x0, x1) = x[..n].split_at_mut(mid);
-        let (v0, v1) = v[..n].split_at_mut(mid);
-        let (f0, f1) = f[..n].split_at(mid);
+        let (x0, x1) = split_mut(x.map(|s| &mut s[..n]), mid);
+        let (v0, v1) = split_mut(v.map(|s| &mut s[..n]), mid);
+        let f0 = f.map(|s| &s[..mid]);
+        let f1 = f.map(|s| &s[mid..n]);
         let (m0, m1) = inv_m[..n].split_at(mid);
         let (a, b) = if parallel {
             rayon::join(
@@ -104,29 +127,34 @@ pub mod kernels {
                 kick_drift_blocks(x1, v1, f1, m1, h, dt, g, false),
             )
         };
-        a.max(b)
+        std::array::from_fn(|c| a[c].max(b[c]))
     }
 
-    /// [`kick_energy`] over halves of the arrays, down to [`BLOCK`] particles, the halves on
-    /// two rayon tasks when `parallel`; the halves' sums are added in a fixed tree that
-    /// depends only on the number of particles, so the result is the same on any number of
-    /// threads.
-    pub fn kick_energy_blocks(
-        v: &mut [f64],
-        f: &[f64],
+    /// [`kick_energy`] on every component, over halves of the arrays down to [`BLOCK`]
+    /// particles, the halves on two rayon tasks when `parallel`; per component the halves'
+    /// sums are added in a fixed tree that depends only on the number of particles, so the
+    /// result is the same on any number of threads. Returns Σ m v² per component.
+    pub fn kick_energy_blocks<const D: usize>(
+        v: [&mut [f64]; D],
+        f: [&[f64]; D],
         inv_m: &[f64],
         m: &[f64],
         h: f64,
-        g: f64,
+        g: [f64; D],
         parallel: bool,
-    ) -> f64 {
-        let n = v.len().min(f.len()).min(inv_m.len()).min(m.len());
+    ) -> [f64; D] {
+        let n = (0..D).fold(inv_m.len().min(m.len()), |n, c| n.min(v[c].len()).min(f[c].len()));
         if n <= BLOCK {
-            return kick_energy(v, f, inv_m, m, h, g);
+            let mut out = [0.0; D];
+            for (c, v) in v.into_iter().enumerate() {
+                out[c] = kick_energy(&mut v[..n], &f[c][..n], &inv_m[..n], &m[..n], h, g[c]);
+            }
+            return out;
         }
         let mid = n.div_ceil(2 * BLOCK) * BLOCK;
-        let (v0, v1) = v[..n].split_at_mut(mid);
-        let (f0, f1) = f[..n].split_at(mid);
+        let (v0, v1) = split_mut(v.map(|s| &mut s[..n]), mid);
+        let f0 = f.map(|s| &s[..mid]);
+        let f1 = f.map(|s| &s[mid..n]);
         let (i0, i1) = inv_m[..n].split_at(mid);
         let (m0, m1) = m[..n].split_at(mid);
         let (a, b) = if parallel {
@@ -140,7 +168,7 @@ pub mod kernels {
                 kick_energy_blocks(v1, f1, i1, m1, h, g, false),
             )
         };
-        a + b
+        std::array::from_fn(|c| a[c] + b[c])
     }
 
     /// Forward Euler: x += dt·v, then v += dt(f/m + g). Returns max |v| before the kick.
@@ -200,15 +228,25 @@ mod tests {
         let vmax0 = kick_drift(&mut x0, &mut v0, &f, &inv_m, 0.5e-3, 1e-3, -9.81);
         for parallel in [false, true] {
             let (mut x1, mut v1) = (x.clone(), v.clone());
-            let vmax1 = pool
-                .install(|| kick_drift_blocks(&mut x1, &mut v1, &f, &inv_m, 0.5e-3, 1e-3, -9.81, parallel));
+            let [vmax1] = pool.install(|| {
+                kick_drift_blocks(
+                    [&mut x1],
+                    [&mut v1],
+                    [&f],
+                    &inv_m,
+                    0.5e-3,
+                    1e-3,
+                    [-9.81],
+                    parallel,
+                )
+            });
             assert_eq!((vmax1, &x1, &v1), (vmax0, &x0, &v0));
         }
         // kick-energy: serial and parallel agree bitwise, and with the plain loop to round-off
         let mut va = v.clone();
-        let ea = kick_energy_blocks(&mut va, &f, &inv_m, &m, 0.5e-3, 1.0, false);
+        let [ea] = kick_energy_blocks([&mut va], [&f], &inv_m, &m, 0.5e-3, [1.0], false);
         let mut vb = v.clone();
-        let eb = pool.install(|| kick_energy_blocks(&mut vb, &f, &inv_m, &m, 0.5e-3, 1.0, true));
+        let [eb] = pool.install(|| kick_energy_blocks([&mut vb], [&f], &inv_m, &m, 0.5e-3, [1.0], true));
         assert_eq!((ea.to_bits(), &va), (eb.to_bits(), &vb));
         let mut vc = v.clone();
         let ec = kick_energy(&mut vc, &f, &inv_m, &m, 0.5e-3, 1.0);

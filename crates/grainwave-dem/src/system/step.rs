@@ -25,21 +25,22 @@ impl<const D: usize> System<D> {
         let parallel = rayon::current_num_threads() > 1 && self.particles.len() > 2 * kernels::BLOCK;
         {
             let p = &mut self.particles;
-            for c in 0..D {
-                vmax_c[c] = if vv {
-                    kernels::kick_drift_blocks(
-                        &mut p.pos[c],
-                        &mut p.vel[c],
-                        &p.force[c],
-                        &p.inv_mass,
-                        h,
-                        dt,
-                        g0[c],
-                        parallel,
-                    )
-                } else {
-                    kernels::euler(&mut p.pos[c], &mut p.vel[c], &p.force[c], &p.inv_mass, dt, g0[c])
-                };
+            if vv {
+                vmax_c = kernels::kick_drift_blocks(
+                    p.pos.each_mut().map(|s| s.as_mut_slice()),
+                    p.vel.each_mut().map(|s| s.as_mut_slice()),
+                    p.force.each_ref().map(|s| s.as_slice()),
+                    &p.inv_mass,
+                    h,
+                    dt,
+                    g0,
+                    parallel,
+                );
+            } else {
+                for c in 0..D {
+                    vmax_c[c] =
+                        kernels::euler(&mut p.pos[c], &mut p.vel[c], &p.force[c], &p.inv_mass, dt, g0[c]);
+                }
             }
             if let Some(r) = p.rot.as_mut() {
                 let k = if vv { h } else { dt };
@@ -78,16 +79,17 @@ impl<const D: usize> System<D> {
         {
             let p = &mut self.particles;
             let hv = if vv { h } else { 0.0 };
-            for c in 0..D {
-                ke += kernels::kick_energy_blocks(
-                    &mut p.vel[c],
-                    &p.force[c],
-                    &p.inv_mass,
-                    &p.mass,
-                    hv,
-                    g1[c],
-                    parallel,
-                );
+            let per_axis = kernels::kick_energy_blocks(
+                p.vel.each_mut().map(|s| s.as_mut_slice()),
+                p.force.each_ref().map(|s| s.as_slice()),
+                &p.inv_mass,
+                &p.mass,
+                hv,
+                g1,
+                parallel,
+            );
+            for e in per_axis {
+                ke += e;
             }
             if let Some(r) = p.rot.as_mut() {
                 for &c in Rotation::components(D) {
