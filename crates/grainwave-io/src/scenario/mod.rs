@@ -12,6 +12,7 @@ pub mod overrides;
 pub mod packing;
 pub mod physics;
 pub mod prepare;
+mod prepare_plan;
 pub mod schema;
 pub mod schema_packing;
 pub mod schema_prepare;

@@ -7,16 +7,16 @@
 //! Every random choice draws from one generator seeded with `prepare.seed` (default
 //! `simulation.seed`), in a fixed order: the same scenario and seed give the same packing.
 use super::packing::PackingSetup;
+pub use super::prepare_plan::check_steps;
+use super::prepare_plan::{Plan, plan_step};
 use super::schema_prepare::*;
 use super::{Loaded, ScenarioError};
 use grainwave_dem::prepare::cell::Cell;
-use grainwave_dem::prepare::compress::{
-    CompressOptions, CompressTarget, Deformation, WallCompressOptions, compress, compress_walls,
-};
-use grainwave_dem::prepare::fire::{FireOptions, minimize};
+use grainwave_dem::prepare::compress::{CompressTarget, compress, compress_walls};
+use grainwave_dem::prepare::fire::minimize;
 use grainwave_dem::prepare::lattice::{self, LatticeKind, LatticeSpec};
 use grainwave_dem::prepare::mixture::{self, Amount, Component, MixtureSpec, RadiusDist, RatioBasis};
-use grainwave_dem::prepare::{SettleOptions, deposit, random, relax, strain_curve};
+use grainwave_dem::prepare::{deposit, random, relax, strain_curve};
 use grainwave_dem::{DemError, System, SystemBuilder};
 use serde::Serialize;
 
@@ -55,7 +55,7 @@ pub fn seed(l: &Loaded) -> u64 {
         .unwrap_or(l.scenario.simulation.seed)
 }
 
-fn dem(l: &Loaded, key: &str, e: DemError) -> ScenarioError {
+pub(super) fn dem(l: &Loaded, key: &str, e: DemError) -> ScenarioError {
     match e {
         DemError::Invalid { what, message } => l.error_at(key, format!("{what}: {message}")),
         other => l.error_at(key, other.to_string()),
@@ -86,7 +86,7 @@ fn species_of<const D: usize>(
     }
 }
 
-fn positive(l: &Loaded, key: &str, v: f64, unit: &str) -> Result<f64, ScenarioError> {
+pub(super) fn positive(l: &Loaded, key: &str, v: f64, unit: &str) -> Result<f64, ScenarioError> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
     } else {
@@ -326,297 +326,6 @@ fn mixture_error(l: &Loaded, e: DemError) -> ScenarioError {
         }
         other => l.error_at("prepare.mixture", other.to_string()),
     }
-}
-
-/// A step, checked, with what it needs from the system still symbolic.
-#[derive(Debug, Clone)]
-enum Plan {
-    Deposit(SettleOptions),
-    Minimize(FireOptions),
-    Affine(CompressOptions),
-    Walls {
-        walls: Vec<usize>,
-        pressure: f64,
-        opts: WallCompressOptions,
-    },
-    Tap {
-        taps: usize,
-        speed: f64,
-        settle: SettleOptions,
-    },
-    CycleAffine {
-        cycles: usize,
-        strain: f64,
-        deformation: Deformation,
-        fire: FireOptions,
-    },
-    CycleWalls {
-        cycles: usize,
-        walls: Vec<usize>,
-        high: f64,
-        low: f64,
-        opts: WallCompressOptions,
-    },
-    StrainCurve {
-        axis: usize,
-        strains: Vec<f64>,
-        fire: FireOptions,
-    },
-}
-
-fn plan_step(
-    l: &Loaded,
-    i: usize,
-    s: &StepSection,
-    wall_names: &[String],
-    dim: usize,
-) -> Result<Plan, ScenarioError> {
-    let key = |k: &str| format!("prepare.steps.{i}.{k}");
-    let need = |v: Option<f64>, k: &str, what: &str| {
-        v.ok_or_else(|| l.error_at(&key(k), format!("a {} step needs `{k}` ({what})", s.kind.name())))
-    };
-    let settle = || -> Result<SettleOptions, ScenarioError> {
-        let d = SettleOptions::default();
-        let o = SettleOptions {
-            threshold: s.threshold.unwrap_or(d.threshold),
-            damping: s.damping.unwrap_or(d.damping),
-            min_time_s: None,
-            max_time_s: s.max_time.unwrap_or(d.max_time_s),
-            check_every: d.check_every,
-        };
-        positive(l, &key("threshold"), o.threshold, "")?;
-        positive(l, &key("max_time"), o.max_time_s, "s")?;
-        if !(0.0..1.0).contains(&o.damping) {
-            return Err(l.error_at(&key("damping"), format!("{}; it must lie in [0, 1)", o.damping)));
-        }
-        Ok(o)
-    };
-    let fire = FireOptions {
-        force_tolerance: s.force_tolerance,
-        max_steps: s.max_steps,
-        ..FireOptions::default()
-    };
-    fire.validate().map_err(|e| dem(l, &key("force_tolerance"), e))?;
-    let deformation = match s.deformation {
-        DeformationName::Isotropic => Deformation::Isotropic,
-        DeformationName::X => Deformation::Uniaxial(0),
-        DeformationName::Y => Deformation::Uniaxial(1),
-        DeformationName::Z => Deformation::Uniaxial(2),
-    };
-    if let Deformation::Uniaxial(a) = deformation
-        && a >= dim
-    {
-        return Err(l.error_at(
-            &key("deformation"),
-            format!("axis z in a {dim}-D scenario: use x or y"),
-        ));
-    }
-    let walls = || -> Result<Vec<usize>, ScenarioError> {
-        s.walls
-            .iter()
-            .map(|n| {
-                wall_names.iter().position(|w| w == n).ok_or_else(|| {
-                    l.error_at(
-                        &key("walls"),
-                        format!(
-                            "no wall named \"{n}\"; the walls are {}",
-                            wall_names
-                                .iter()
-                                .map(|w| format!("\"{w}\""))
-                                .collect::<Vec<_>>()
-                                .join(", ")
-                        ),
-                    )
-                })
-            })
-            .collect()
-    };
-    let wall_opts = |target: usize| -> Result<WallCompressOptions, ScenarioError> {
-        let o = WallCompressOptions {
-            walls: Vec::new(),
-            target_force_n: vec![0.0; target],
-            damping: s.damping.unwrap_or(0.2),
-            alpha: 0.002,
-            max_speed_m_s: s.speed.unwrap_or(0.05),
-            tolerance: s.tolerance,
-            kinetic_tolerance: 1e-6,
-            max_time_s: s.max_time.unwrap_or(10.0),
-        };
-        positive(l, &key("speed"), o.max_speed_m_s, "m/s")?;
-        positive(l, &key("max_time"), o.max_time_s, "s")?;
-        if !(0.0..1.0).contains(&o.damping) {
-            return Err(l.error_at(&key("damping"), format!("{}; it must lie in [0, 1)", o.damping)));
-        }
-        Ok(o)
-    };
-    if !(s.tolerance > 0.0 && s.tolerance < 1.0) {
-        return Err(l.error_at(
-            &key("tolerance"),
-            format!("{}; it must lie in (0, 1)", s.tolerance),
-        ));
-    }
-    Ok(match s.kind {
-        StepKind::Deposit => Plan::Deposit(settle()?),
-        StepKind::Minimize => Plan::Minimize(fire),
-        StepKind::Compress => {
-            let target = match (s.pressure, s.reduced_pressure, s.packing_fraction) {
-                (Some(p), None, None) => CompressTarget::Pressure(positive(l, &key("pressure"), p, "Pa")?),
-                (None, Some(r), None) => {
-                    // resolved against E* when the system exists; carried as a negative marker
-                    CompressTarget::Pressure(-positive(l, &key("reduced_pressure"), r, "")?)
-                }
-                (None, None, Some(f)) => {
-                    if !(f > 0.0 && f < 1.0) {
-                        return Err(
-                            l.error_at(&key("packing_fraction"), format!("{f}; it must lie in (0, 1)"))
-                        );
-                    }
-                    CompressTarget::PackingFraction(f)
-                }
-                _ => {
-                    return Err(l.error_at(
-                        &key("pressure"),
-                        "a compress step needs one target: pressure [Pa], reduced_pressure (p/E*) or packing_fraction",
-                    ));
-                }
-            };
-            if s.walls.is_empty() {
-                let mut o = CompressOptions::new(target);
-                o.deformation = deformation;
-                o.pressure_tolerance = s.tolerance;
-                o.fire = fire;
-                Plan::Affine(o)
-            } else {
-                let pressure = match target {
-                    CompressTarget::Pressure(p) => p,
-                    CompressTarget::PackingFraction(_) => {
-                        return Err(l.error_at(
-                            &key("packing_fraction"),
-                            "servo walls compress to a pressure: give pressure or reduced_pressure, or drop `walls` for an affine compression",
-                        ));
-                    }
-                };
-                let w = walls()?;
-                Plan::Walls {
-                    opts: wall_opts(w.len())?,
-                    walls: w,
-                    pressure,
-                }
-            }
-        }
-        StepKind::Tap => {
-            let taps = s
-                .taps
-                .ok_or_else(|| l.error_at(&key("taps"), "a tap step needs `taps` (how many)"))?;
-            let speed = positive(
-                l,
-                &key("speed"),
-                need(s.speed, "speed", "kick speed [m/s]")?,
-                "m/s",
-            )?;
-            Plan::Tap {
-                taps,
-                speed,
-                settle: settle()?,
-            }
-        }
-        StepKind::StrainCurve => {
-            let axis = match deformation {
-                Deformation::Uniaxial(a) => a,
-                Deformation::Isotropic => {
-                    return Err(l.error_at(
-                        &key("deformation"),
-                        "a strain_curve step strains one axis: give deformation = \"x\", \"y\" or \"z\"",
-                    ));
-                }
-            };
-            let strains = match (&s.strains, &s.strain_range) {
-                (Some(v), None) => v.clone(),
-                (None, Some(r)) if r.len() == 2 => {
-                    strain_curve::log_strains(r[0], r[1], s.points.unwrap_or(12))
-                        .map_err(|e| dem(l, &key("strain_range"), e))?
-                }
-                (None, Some(r)) => {
-                    return Err(l.error_at(
-                        &key("strain_range"),
-                        format!("{} values; give [first, last]", r.len()),
-                    ));
-                }
-                (None, None) => {
-                    return Err(l.error_at(
-                        &key("strains"),
-                        "a strain_curve step needs `strains` (a list) or `strain_range` = [first, last]",
-                    ));
-                }
-                (Some(_), Some(_)) => {
-                    return Err(l.error_at(&key("strain_range"), "give strains or strain_range, not both"));
-                }
-            };
-            for (k, &e) in strains.iter().enumerate() {
-                if !(e > 0.0 && e < 0.5) || (k > 0 && e <= strains[k - 1]) {
-                    return Err(l.error_at(
-                        &key("strains"),
-                        format!("entry {k} is {e}: strains increase strictly and lie in (0, 0.5)"),
-                    ));
-                }
-            }
-            Plan::StrainCurve { axis, strains, fire }
-        }
-        StepKind::Cycle => {
-            let cycles = s
-                .cycles
-                .ok_or_else(|| l.error_at(&key("cycles"), "a cycle step needs `cycles` (how many)"))?;
-            if s.walls.is_empty() {
-                let strain = need(s.strain, "strain", "volumetric strain ΔV/V of each cycle")?;
-                if !(strain > 0.0 && strain < 0.5) {
-                    return Err(l.error_at(&key("strain"), format!("{strain}; it must lie in (0, 0.5)")));
-                }
-                Plan::CycleAffine {
-                    cycles,
-                    strain,
-                    deformation,
-                    fire,
-                }
-            } else {
-                let high = positive(
-                    l,
-                    &key("pressure"),
-                    need(s.pressure, "pressure", "loaded pressure [Pa]")?,
-                    "Pa",
-                )?;
-                let low = positive(
-                    l,
-                    &key("low_pressure"),
-                    need(s.low_pressure, "low_pressure", "unloaded pressure [Pa]")?,
-                    "Pa",
-                )?;
-                if low >= high {
-                    return Err(l.error_at(
-                        &key("low_pressure"),
-                        format!("{low} Pa; it must be below pressure = {high} Pa"),
-                    ));
-                }
-                let w = walls()?;
-                Plan::CycleWalls {
-                    opts: wall_opts(w.len())?,
-                    cycles,
-                    walls: w,
-                    high,
-                    low,
-                }
-            }
-        }
-    })
-}
-
-/// Checks every step against the scenario (called when a scenario loads).
-pub fn check_steps(l: &Loaded, wall_names: &[String], dim: usize) -> Result<(), ScenarioError> {
-    if let Some(p) = &l.scenario.prepare {
-        for (i, s) in p.steps.iter().enumerate() {
-            plan_step(l, i, s, wall_names, dim)?;
-        }
-    }
-    Ok(())
 }
 
 /// Sets `sys.dt` from the contact time scales at `speed` (or `simulation.timestep`).
