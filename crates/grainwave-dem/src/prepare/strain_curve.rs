@@ -69,30 +69,7 @@ pub fn strain_curve<const D: usize>(
     strains: &[f64],
     fire: &FireOptions,
 ) -> Result<StrainCurveReport, DemError> {
-    if strains.is_empty() {
-        return Err(DemError::invalid(
-            "strains",
-            "no strains: give at least one in (0, 0.5)",
-        ));
-    }
-    for (k, &e) in strains.iter().enumerate() {
-        if !(e.is_finite() && e > 0.0 && e < 0.5) {
-            return Err(DemError::invalid(
-                "strains",
-                format!("entry {k} is {e}; strains lie in (0, 0.5)"),
-            ));
-        }
-        if k > 0 && e <= strains[k - 1] {
-            return Err(DemError::invalid(
-                "strains",
-                format!(
-                    "entry {k} ({e}) does not exceed entry {} ({}): strains must increase",
-                    k - 1,
-                    strains[k - 1]
-                ),
-            ));
-        }
-    }
+    check_strains(strains)?;
     let d = Deformation::Uniaxial(axis);
     let axes = compressed_axes(sys, d)?;
     let saved = sys.clone();
@@ -148,6 +125,35 @@ pub fn strain_curve<const D: usize>(
         points,
         fire_steps,
     })
+}
+
+/// Checks a list of strains: not empty, strictly increasing, each in (0, 0.5).
+pub fn check_strains(strains: &[f64]) -> Result<(), DemError> {
+    if strains.is_empty() {
+        return Err(DemError::invalid(
+            "strains",
+            "no strains: give at least one in (0, 0.5)",
+        ));
+    }
+    for (k, &e) in strains.iter().enumerate() {
+        if !(e.is_finite() && e > 0.0 && e < 0.5) {
+            return Err(DemError::invalid(
+                "strains",
+                format!("entry {k} is {e}; strains lie in (0, 0.5)"),
+            ));
+        }
+        if k > 0 && e <= strains[k - 1] {
+            return Err(DemError::invalid(
+                "strains",
+                format!(
+                    "entry {k} ({e}) does not exceed entry {} ({}): strains must increase",
+                    k - 1,
+                    strains[k - 1]
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// `n` strains spaced logarithmically from `first` to `last` (both in (0, 0.5), first < last).

@@ -232,14 +232,7 @@ pub(super) fn plan_step(
                     return Err(l.error_at(&key("strain_range"), "give strains or strain_range, not both"));
                 }
             };
-            for (k, &e) in strains.iter().enumerate() {
-                if !(e > 0.0 && e < 0.5) || (k > 0 && e <= strains[k - 1]) {
-                    return Err(l.error_at(
-                        &key("strains"),
-                        format!("entry {k} is {e}: strains increase strictly and lie in (0, 0.5)"),
-                    ));
-                }
-            }
+            strain_curve::check_strains(&strains).map_err(|e| dem(l, &key("strains"), e))?;
             Plan::StrainCurve { axis, strains, fire }
         }
         StepKind::Cycle => {

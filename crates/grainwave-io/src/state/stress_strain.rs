@@ -84,7 +84,12 @@ impl StressStrain {
             COLUMNS.join(",")
         );
         for r in &self.rows {
-            s.push_str(&r.iter().map(|v| format!("{v:?}")).collect::<Vec<_>>().join(","));
+            s.push_str(
+                &r.iter()
+                    .map(|v| crate::csv::format_f64(*v))
+                    .collect::<Vec<_>>()
+                    .join(","),
+            );
             s.push('\n');
         }
         crate::atomic::write(path, s.as_bytes())
@@ -93,13 +98,20 @@ impl StressStrain {
     /// Reads a CSV written by [`StressStrain::write`]; errors name the file, line and what is
     /// wrong.
     pub fn read(path: &Path) -> Result<Self, IoError> {
-        let text = std::fs::read_to_string(path).map_err(|e| IoError::read(path, e))?;
+        use std::io::BufRead;
         let bad = |line: usize, m: String| IoError::format(path, format!("line {line}: {m}"));
-        let mut lines = text.lines().enumerate();
-        let (_, head) = lines
-            .next()
-            .ok_or_else(|| bad(1, "empty file; expected a grainwave stress-strain curve".into()))?;
-        let head = head.strip_prefix("# grainwave stress-strain curve:").ok_or_else(|| {
+        // the metadata comment (the CSV reader skips comments)
+        let mut first = String::new();
+        std::io::BufReader::new(std::fs::File::open(path).map_err(|e| IoError::read(path, e))?)
+            .read_line(&mut first)
+            .map_err(|e| IoError::read(path, e))?;
+        if first.is_empty() {
+            return Err(bad(
+                1,
+                "empty file; expected a grainwave stress-strain curve".into(),
+            ));
+        }
+        let head = first.trim_end().strip_prefix("# grainwave stress-strain curve:").ok_or_else(|| {
             bad(
                 1,
                 "expected `# grainwave stress-strain curve: axis=… density_kg_m3=…` (the file a strain_curve step of grainwave prepare writes)".into(),
@@ -117,38 +129,27 @@ impl StressStrain {
         let density = density
             .filter(|d| d.is_finite() && *d > 0.0)
             .ok_or_else(|| bad(1, "density_kg_m3 missing or not a positive number".into()))?;
-        let (_, cols) = lines.next().ok_or_else(|| bad(2, "no header row".into()))?;
-        if cols.trim() != COLUMNS.join(",") {
-            return Err(bad(2, format!("header must be {}", COLUMNS.join(","))));
-        }
-        let mut rows = Vec::new();
-        for (i, line) in lines {
-            if line.trim().is_empty() || line.starts_with('#') {
-                continue;
+        // the table itself: the project's CSV reader (errors name the line and the column)
+        let table = crate::csv::read(path)?;
+        let cols = COLUMNS
+            .iter()
+            .map(|c| table.column_f64(c))
+            .collect::<Result<Vec<_>, _>>()?;
+        let mut rows: Vec<[f64; 8]> = Vec::with_capacity(table.len());
+        let table_rows = (0..table.len()).map(|k| -> [f64; 8] { std::array::from_fn(|c| cols[c][k]) });
+        for (k, r) in table_rows.enumerate() {
+            // data rows start on line 3, after the metadata comment and the header
+            if let Some(c) = r.iter().position(|x| !x.is_finite()) {
+                return Err(bad(
+                    k + 3,
+                    format!("column {} is {}, not a finite number", COLUMNS[c], r[c]),
+                ));
             }
-            let vals: Vec<&str> = line.split(',').collect();
-            if vals.len() != 8 {
-                return Err(bad(i + 1, format!("{} values; expected 8", vals.len())));
-            }
-            let mut r = [0.0; 8];
-            for (c, v) in vals.iter().enumerate() {
-                r[c] = v
-                    .trim()
-                    .parse::<f64>()
-                    .ok()
-                    .filter(|x| x.is_finite())
-                    .ok_or_else(|| {
-                        bad(
-                            i + 1,
-                            format!("column {} is `{v}`, not a finite number", COLUMNS[c]),
-                        )
-                    })?;
-            }
-            if let Some(p) = rows.last().map(|p: &[f64; 8]| p[0])
+            if let Some(p) = rows.last().map(|p| p[0])
                 && r[0] <= p
             {
                 return Err(bad(
-                    i + 1,
+                    k + 3,
                     format!("strain {} does not exceed the previous {p}", r[0]),
                 ));
             }
