@@ -25,6 +25,7 @@ impl Integrator {
 /// (`wide::f64x4`); the remainder is scalar. Reductions keep four partial results, summed in
 /// a fixed order, so results do not depend on anything but the data.
 pub mod kernels {
+    use crate::team::{Disjoint, Team};
     use wide::f64x4;
 
     #[inline(always)]
@@ -67,30 +68,24 @@ pub mod kernels {
         vmax
     }
 
-    /// Particles per leaf of [`kick_drift_blocks`] and [`kick_energy_blocks`].
-    pub const BLOCK: usize = 16384;
+    /// Particles per block of [`kick_drift_blocks`] and [`kick_energy_blocks`] (at least; at
+    /// most [`MAX_BLOCKS`] blocks).
+    pub const BLOCK: usize = 8192;
+    /// Most blocks of one loop (their results sit on the stack).
+    pub const MAX_BLOCKS: usize = 256;
 
-    /// Splits every slice of `s` at `mid`.
-    fn split_mut<'a, const D: usize>(
-        s: [&'a mut [f64]; D],
-        mid: usize,
-    ) -> ([&'a mut [f64]; D], [&'a mut [f64]; D]) {
-        let mut lo: [Option<&'a mut [f64]>; D] = std::array::from_fn(|_| None);
-        let mut hi: [Option<&'a mut [f64]>; D] = std::array::from_fn(|_| None);
-        for (c, s) in s.into_iter().enumerate() {
-            let (a, b) = s.split_at_mut(mid);
-            lo[c] = Some(a);
-            hi[c] = Some(b);
-        }
-        (lo.map(|s| s.expect("split")), hi.map(|s| s.expect("split")))
+    /// Block size and count for `n` particles: a multiple of four, depending only on `n`.
+    pub fn blocking(n: usize) -> (usize, usize) {
+        let size = BLOCK.max(n.div_ceil(MAX_BLOCKS)).next_multiple_of(4);
+        (size, n.div_ceil(size))
     }
 
-    /// [`kick_drift`] on every component, over halves of the arrays down to [`BLOCK`]
-    /// particles, the halves on two rayon tasks when `parallel` (one parallel region for all
-    /// components). The same numbers as [`kick_drift`] per component (every element is updated
-    /// alone; the maxima do not depend on the order). Returns max |v| per component.
+    /// [`kick_drift`] on every component, in blocks of particles on the team's threads. The
+    /// same numbers as [`kick_drift`] per component on any team (every element is updated
+    /// alone; maxima do not depend on the order). Returns max |v| per component.
     #[allow(clippy::too_many_arguments)]
     pub fn kick_drift_blocks<const D: usize>(
+        team: &Team,
         x: [&mut [f64]; D],
         v: [&mut [f64]; D],
         f: [&[f64]; D],
@@ -98,77 +93,54 @@ pub mod kernels {
         h: f64,
         dt: f64,
         g: [f64; D],
-        parallel: bool,
     ) -> [f64; D] {
         let n = (0..D).fold(inv_m.len(), |n, c| {
             n.min(x[c].len()).min(v[c].len()).min(f[c].len())
         });
-        if n <= BLOCK {
-            let mut out = [0.0; D];
-            for (c, (x, v)) in x.into_iter().zip(v).enumerate() {
-                out[c] = kick_drift(&mut x[..n], &mut v[..n], &f[c][..n], &inv_m[..n], h, dt, g[c]);
+        let (size, blocks) = blocking(n);
+        let xs = x.map(Disjoint::new);
+        let vs = v.map(Disjoint::new);
+        let mut out = [[0.0; D]; MAX_BLOCKS];
+        let o = Disjoint::new(&mut out);
+        team.for_each(blocks, |k| {
+            let (a, b) = (k * size, ((k + 1) * size).min(n));
+            // SAFETY: block k touches only elements a..b of each array and its own result
+            let r = unsafe { &mut o.range(k, k + 1)[0] };
+            for c in 0..D {
+                let (x, v) = unsafe { (xs[c].range(a, b), vs[c].range(a, b)) };
+                r[c] = kick_drift(x, v, &f[c][a..b], &inv_m[a..b], h, dt, g[c]);
             }
-            return out;
-        }
-        let mid = n.div_ceil(2 * BLOCK) * BLOCK;
-        let (x0, x1) = split_mut(x.map(|s| &mut s[..n]), mid);
-        let (v0, v1) = split_mut(v.map(|s| &mut s[..n]), mid);
-        let f0 = f.map(|s| &s[..mid]);
-        let f1 = f.map(|s| &s[mid..n]);
-        let (m0, m1) = inv_m[..n].split_at(mid);
-        let (a, b) = if parallel {
-            rayon::join(
-                || kick_drift_blocks(x0, v0, f0, m0, h, dt, g, true),
-                || kick_drift_blocks(x1, v1, f1, m1, h, dt, g, true),
-            )
-        } else {
-            (
-                kick_drift_blocks(x0, v0, f0, m0, h, dt, g, false),
-                kick_drift_blocks(x1, v1, f1, m1, h, dt, g, false),
-            )
-        };
-        std::array::from_fn(|c| a[c].max(b[c]))
+        });
+        std::array::from_fn(|c| out[..blocks].iter().fold(0.0, |m: f64, r| m.max(r[c])))
     }
 
-    /// [`kick_energy`] on every component, over halves of the arrays down to [`BLOCK`]
-    /// particles, the halves on two rayon tasks when `parallel`; per component the halves'
-    /// sums are added in a fixed tree that depends only on the number of particles, so the
-    /// result is the same on any number of threads. Returns Σ m v² per component.
+    /// [`kick_energy`] on every component, in blocks of particles on the team's threads; the
+    /// blocks' sums are added in block order, and the blocks depend only on the number of
+    /// particles, so the result is the same on any team. Returns Σ m v² per component.
     pub fn kick_energy_blocks<const D: usize>(
+        team: &Team,
         v: [&mut [f64]; D],
         f: [&[f64]; D],
         inv_m: &[f64],
         m: &[f64],
         h: f64,
         g: [f64; D],
-        parallel: bool,
     ) -> [f64; D] {
         let n = (0..D).fold(inv_m.len().min(m.len()), |n, c| n.min(v[c].len()).min(f[c].len()));
-        if n <= BLOCK {
-            let mut out = [0.0; D];
-            for (c, v) in v.into_iter().enumerate() {
-                out[c] = kick_energy(&mut v[..n], &f[c][..n], &inv_m[..n], &m[..n], h, g[c]);
+        let (size, blocks) = blocking(n);
+        let vs = v.map(Disjoint::new);
+        let mut out = [[0.0; D]; MAX_BLOCKS];
+        let o = Disjoint::new(&mut out);
+        team.for_each(blocks, |k| {
+            let (a, b) = (k * size, ((k + 1) * size).min(n));
+            // SAFETY: block k touches only elements a..b of each velocity and its own result
+            let r = unsafe { &mut o.range(k, k + 1)[0] };
+            for c in 0..D {
+                let v = unsafe { vs[c].range(a, b) };
+                r[c] = kick_energy(v, &f[c][a..b], &inv_m[a..b], &m[a..b], h, g[c]);
             }
-            return out;
-        }
-        let mid = n.div_ceil(2 * BLOCK) * BLOCK;
-        let (v0, v1) = split_mut(v.map(|s| &mut s[..n]), mid);
-        let f0 = f.map(|s| &s[..mid]);
-        let f1 = f.map(|s| &s[mid..n]);
-        let (i0, i1) = inv_m[..n].split_at(mid);
-        let (m0, m1) = m[..n].split_at(mid);
-        let (a, b) = if parallel {
-            rayon::join(
-                || kick_energy_blocks(v0, f0, i0, m0, h, g, true),
-                || kick_energy_blocks(v1, f1, i1, m1, h, g, true),
-            )
-        } else {
-            (
-                kick_energy_blocks(v0, f0, i0, m0, h, g, false),
-                kick_energy_blocks(v1, f1, i1, m1, h, g, false),
-            )
-        };
-        std::array::from_fn(|c| a[c] + b[c])
+        });
+        std::array::from_fn(|c| out[..blocks].iter().fold(0.0, |e, r| e + r[c]))
     }
 
     /// Forward Euler: x += dt·v, then v += dt(f/m + g). Returns max |v| before the kick.
@@ -206,6 +178,7 @@ pub mod kernels {
 #[cfg(test)]
 mod tests {
     use super::kernels::*;
+    use crate::team::Team;
 
     fn arrays(n: usize) -> [Vec<f64>; 5] {
         let s = |k: usize| {
@@ -222,35 +195,35 @@ mod tests {
     fn blocked_integration_is_the_same_on_any_number_of_threads() {
         let n = 3 * BLOCK + 5;
         let [x, v, f, m, inv_m] = arrays(n);
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
-        // kick-drift: the same numbers as the plain loop, serial or parallel
+        // kick-drift: the same numbers as the plain loop on any team
         let (mut x0, mut v0) = (x.clone(), v.clone());
         let vmax0 = kick_drift(&mut x0, &mut v0, &f, &inv_m, 0.5e-3, 1e-3, -9.81);
-        for parallel in [false, true] {
+        let mut energies = Vec::new();
+        for threads in [1, 2, 3] {
+            let team = Team::new(threads);
             let (mut x1, mut v1) = (x.clone(), v.clone());
-            let [vmax1] = pool.install(|| {
-                kick_drift_blocks(
-                    [&mut x1],
-                    [&mut v1],
-                    [&f],
-                    &inv_m,
-                    0.5e-3,
-                    1e-3,
-                    [-9.81],
-                    parallel,
-                )
-            });
-            assert_eq!((vmax1, &x1, &v1), (vmax0, &x0, &v0));
+            let [vmax1] = kick_drift_blocks(&team, [&mut x1], [&mut v1], [&f], &inv_m, 0.5e-3, 1e-3, [-9.81]);
+            assert_eq!((vmax1, &x1, &v1), (vmax0, &x0, &v0), "{threads} threads");
+            // kick-energy: bitwise the same on any team, and the plain loop's to round-off
+            let mut vb = v.clone();
+            let [eb] = kick_energy_blocks(&team, [&mut vb], [&f], &inv_m, &m, 0.5e-3, [1.0]);
+            energies.push((eb.to_bits(), vb));
         }
-        // kick-energy: serial and parallel agree bitwise, and with the plain loop to round-off
-        let mut va = v.clone();
-        let [ea] = kick_energy_blocks([&mut va], [&f], &inv_m, &m, 0.5e-3, [1.0], false);
-        let mut vb = v.clone();
-        let [eb] = pool.install(|| kick_energy_blocks([&mut vb], [&f], &inv_m, &m, 0.5e-3, [1.0], true));
-        assert_eq!((ea.to_bits(), &va), (eb.to_bits(), &vb));
+        assert!(energies.windows(2).all(|w| w[0] == w[1]));
         let mut vc = v.clone();
         let ec = kick_energy(&mut vc, &f, &inv_m, &m, 0.5e-3, 1.0);
-        assert_eq!(vc, va);
-        assert!((ec - ea).abs() <= 1e-12 * ec, "{ec} vs {ea}");
+        let (eb, vb) = &energies[0];
+        assert_eq!(&vc, vb);
+        let eb = f64::from_bits(*eb);
+        assert!((ec - eb).abs() <= 1e-12 * ec, "{ec} vs {eb}");
+    }
+
+    #[test]
+    fn blocks_depend_only_on_the_number_of_particles() {
+        for n in [0, 1, 5, BLOCK, BLOCK + 1, 100 * BLOCK, 10_000_000] {
+            let (size, count) = blocking(n);
+            assert!(size % 4 == 0 && size >= BLOCK && count <= MAX_BLOCKS);
+            assert!(count * size >= n && (count == 0 || (count - 1) * size < n), "{n}");
+        }
     }
 }

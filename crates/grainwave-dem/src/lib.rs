@@ -29,6 +29,7 @@ pub mod prepare;
 pub mod simbox;
 pub mod species;
 pub mod system;
+pub mod team;
 pub mod vector;
 pub mod walls;
 

@@ -328,6 +328,7 @@ impl<const D: usize> SystemBuilder<D> {
             disp_bound: 0.0,
             wall_bound: 0.0,
             r_min,
+            team: Default::default(),
         };
         sys.rebuild()?;
         sys.pair_map = None;

@@ -7,17 +7,30 @@ use crate::forces::frictional::{self, Friction};
 use crate::forces::{self, ContactRecord, ForceTotals, simd::SimdLaw};
 
 impl<const D: usize> System<D> {
+    /// True when the pair forces come from the dense kernel: 2-D/3-D, one linear or Hertz
+    /// law for every pair, no friction, no dashpot, no per-contact recording (it overwrites
+    /// the forces instead of accumulating them).
+    pub(super) fn dense_selected(&self) -> bool {
+        self.dense_possible()
+            && matches!(
+                self.laws.uniform_kind(),
+                Some(PairKind::Linear | PairKind::Power32)
+            )
+    }
+
+    fn dense_possible(&self) -> bool {
+        (D == 2 || D == 3)
+            && forces::dense::AVAILABLE
+            && !self.laws.needs_rotation()
+            && !self.neighbors.is_chain()
+            && !self.laws.is_damped()
+            && self.record.is_none()
+    }
+
     pub(super) fn compute_forces(&mut self) {
         let simd_chain = D == 1 && self.neighbors.is_chain();
         let frictional = self.laws.needs_rotation();
-        // the dense kernel: 2-D/3-D, one law for every pair, no friction, no dashpot, no
-        // per-contact recording (it overwrites the forces instead of accumulating them)
-        let dense = (D == 2 || D == 3)
-            && forces::dense::AVAILABLE
-            && !frictional
-            && !self.neighbors.is_chain()
-            && !self.laws.is_damped()
-            && self.record.is_none();
+        let dense = self.dense_possible();
         let p = &mut self.particles;
         if !dense {
             for c in 0..D {
@@ -45,6 +58,7 @@ impl<const D: usize> System<D> {
     }
 
     fn dense_for<L: LawKernel + SimdLaw>(&mut self, law: &L) {
+        let team = self.team();
         let p = &mut self.particles;
         let mut tot = ForceTotals::default();
         let (l, il) = (
@@ -62,6 +76,7 @@ impl<const D: usize> System<D> {
             &mut lists.dense,
             skin,
             build,
+            &team,
             &mut tot,
         );
         let mut scratch = ContactRecord::default();

@@ -77,9 +77,25 @@ pub struct System<const D: usize> {
     disp_bound: f64,
     wall_bound: f64,
     r_min: f64,
+    team: crate::team::TeamSlot,
 }
 
+/// Smallest system whose step runs on several threads [particles].
+const PARALLEL_MIN: usize = 4096;
+
 impl<const D: usize> System<D> {
+    /// The team for this step: the current rayon pool's thread count for systems of at least
+    /// [`PARALLEL_MIN`] particles, one thread otherwise.
+    pub(crate) fn team(&mut self) -> std::sync::Arc<crate::team::Team> {
+        let threads = rayon::current_num_threads();
+        let t = if threads > 1 && self.particles.len() >= PARALLEL_MIN {
+            threads
+        } else {
+            1
+        };
+        self.team.get(t)
+    }
+
     /// The contact laws.
     pub fn laws(&self) -> &ContactLaws {
         &self.laws

@@ -2,7 +2,7 @@
 use super::System;
 use crate::integrator::kernels;
 use crate::particles::Rotation;
-use crate::{DemError, Integrator};
+use crate::{DemError, Integrator, forces};
 
 impl<const D: usize> System<D> {
     /// Advances the system by one time step.
@@ -20,13 +20,24 @@ impl<const D: usize> System<D> {
         }
         let mut vmax_c = [0.0f64; D];
         let vv = self.integrator == Integrator::VelocityVerlet;
-        // the integration loops on the pool's threads for large systems (same numbers on any
+        // the integration loops on the team's threads for large systems (same numbers on any
         // number of threads)
-        let parallel = rayon::current_num_threads() > 1 && self.particles.len() > 2 * kernels::BLOCK;
+        let team = self.team();
         {
+            // the dense kernel's position records written in the same pass, when it is ready
+            let fused = if vv && self.dense_selected() {
+                let build = self.neighbors.builds;
+                let ws = &mut self.neighbors.dense;
+                forces::dense::kick_drift_pack(&team, &mut self.particles, ws, build, h, dt, g0)
+            } else {
+                None
+            };
             let p = &mut self.particles;
-            if vv {
+            if let Some(v) = fused {
+                vmax_c = v;
+            } else if vv {
                 vmax_c = kernels::kick_drift_blocks(
+                    &team,
                     p.pos.each_mut().map(|s| s.as_mut_slice()),
                     p.vel.each_mut().map(|s| s.as_mut_slice()),
                     p.force.each_ref().map(|s| s.as_slice()),
@@ -34,7 +45,6 @@ impl<const D: usize> System<D> {
                     h,
                     dt,
                     g0,
-                    parallel,
                 );
             } else {
                 for c in 0..D {
@@ -71,7 +81,10 @@ impl<const D: usize> System<D> {
                 + if w.is_free() { (dt * w.speed_n).abs() } else { 0.0 };
             self.wall_bound += d;
         }
-        self.rebuild_if_needed()?;
+        if let Err(e) = self.rebuild_if_needed() {
+            self.neighbors.dense.invalidate_records();
+            return Err(e);
+        }
         self.compute_forces();
         let g1 = self.gravity.at(self.time);
         let numerical = self.apply_numerical_damping(&g1);
@@ -80,13 +93,13 @@ impl<const D: usize> System<D> {
             let p = &mut self.particles;
             let hv = if vv { h } else { 0.0 };
             let per_axis = kernels::kick_energy_blocks(
+                &team,
                 p.vel.each_mut().map(|s| s.as_mut_slice()),
                 p.force.each_ref().map(|s| s.as_slice()),
                 &p.inv_mass,
                 &p.mass,
                 hv,
                 g1,
-                parallel,
             );
             for e in per_axis {
                 ke += e;

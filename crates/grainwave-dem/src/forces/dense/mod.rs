@@ -23,14 +23,19 @@
 //! Threads own contiguous ranges of slots (chunks balanced by pair count; with particles
 //! stored along a space-filling curve a chunk is a compact region). A chunk writes the forces
 //! of its own slots directly; a pair whose partner lies in a later chunk stores that
-//! partner's force in the chunk's remote buffer, applied after the parallel phase in chunk
-//! order. No atomics, no locks, and the result depends only on the chunking, which depends
-//! only on the number of threads: bitwise reproducible at a fixed thread count.
+//! partner's force in the chunk's remote buffer; after the kernel each chunk applies the
+//! remote forces on its slots (from earlier chunks in chunk order, each in pair order, by a
+//! route made by the plan) and unpacks its records. No atomics, no locks, and the result
+//! depends only on the chunking, which depends only on the number of threads: bitwise
+//! reproducible at a fixed thread count. The loops run on a [`Team`] (chunks and blocks
+//! claimed by whichever thread is free).
 use super::ForceTotals;
 use super::simd::SimdLaw;
 use crate::Particles;
 use crate::contact::LawKernel;
+use crate::integrator::kernels;
 use crate::neighbor::PairList;
+use crate::team::{Disjoint, Team};
 
 /// True when this build has the AVX2 kernel (x86-64 with AVX2, the default x86-64-v3 build).
 pub const AVAILABLE: bool = cfg!(all(target_arch = "x86_64", target_feature = "avx2"));
@@ -70,13 +75,26 @@ pub struct DenseWorkspace {
     wrap: Vec<bool>,
     /// per pair: its particle `i` (the AVX-512 kernel's flat blocks; empty otherwise)
     pair_i: Vec<u32>,
+    /// remote forces by destination chunk: `(source chunk, entry of its remote buffer)`,
+    /// sources ascending and entries in pair order; chunk `d`'s are
+    /// `route[route_start[d]..route_start[d + 1]]`
+    route: Vec<(u32, u32)>,
+    route_start: Vec<usize>,
     /// every partner `j` of the list is a slot (`j < n`), checked by the plan
     checked: bool,
     /// (neighbour-list build, threads) the chunking was made for
     planned: Option<(u64, usize)>,
+    /// the position records hold the current positions, written by [`kick_drift_pack`] at
+    /// this neighbour-list build
+    packed: Option<u64>,
 }
 
 impl DenseWorkspace {
+    /// Forgets that the position records are current (the next evaluation packs them).
+    pub fn invalidate_records(&mut self) {
+        self.packed = None;
+    }
+
     /// Number of chunks of the current plan (1 on one thread).
     pub fn chunk_count(&self) -> usize {
         self.chunks.len().saturating_sub(1)
@@ -92,6 +110,7 @@ impl DenseWorkspace {
         (self.pos.capacity() + self.force.capacity()) * 32
             + self.wrap.capacity()
             + self.pair_i.capacity() * 4
+            + self.route.capacity() * 8
             + self
                 .out
                 .iter()
@@ -114,6 +133,7 @@ impl DenseWorkspace {
         if self.planned == Some((build, threads)) && self.pos.len() == n {
             return;
         }
+        self.packed = None;
         // Positions are wrapped only at a rebuild, and until the next one each particle
         // moves less than skin/2 from where it was then (relative to its partner, less than
         // 2·skin between any two evaluations): a pair whose raw separation stays below
@@ -169,13 +189,29 @@ impl DenseWorkspace {
         let c = self.chunks.len() - 1;
         self.out.resize_with(c, ChunkOut::default);
         self.out.truncate(c);
+        let mut by_dest: Vec<Vec<(u32, u32)>> = vec![Vec::new(); c];
         for (k, o) in self.out.iter_mut().enumerate() {
             let (a, b) = (self.chunks[k], self.chunks[k + 1]);
             let (p0, p1) = (list.start[a] as usize, list.start[b] as usize);
-            let remote = list.j[p0..p1].iter().filter(|&&j| j as usize >= b).count();
-            o.remote = remote;
-            o.remote_j = Vec::with_capacity(remote);
-            o.remote_f = Vec::with_capacity(remote);
+            let mut remote = 0u32;
+            for &j in &list.j[p0..p1] {
+                if j as usize >= b {
+                    // the chunk holding slot j (chunks after k)
+                    let d = self.chunks.partition_point(|&s| s <= j as usize) - 1;
+                    by_dest[d].push((k as u32, remote));
+                    remote += 1;
+                }
+            }
+            o.remote = remote as usize;
+            o.remote_j = Vec::with_capacity(o.remote);
+            o.remote_f = Vec::with_capacity(o.remote);
+        }
+        self.route.clear();
+        self.route_start.clear();
+        self.route_start.push(0);
+        for d in by_dest {
+            self.route.extend(d);
+            self.route_start.push(self.route.len());
         }
         self.planned = Some((build, threads));
     }
@@ -184,7 +220,8 @@ impl DenseWorkspace {
 /// Pair forces of the half list `list` into `p.force` (overwritten, not accumulated), with
 /// their elastic energy and largest overlap added to `tot`. `l`/`il` are the periodic
 /// lengths and their inverses (0 on open axes); `skin` the Verlet skin [m] and `build` the
-/// neighbour list's build count (the chunking is redone when it changes). Runs on the current rayon pool's threads.
+/// neighbour list's build count (the chunking is redone when it changes). Runs on `team`
+/// (one chunk per thread and a few more; one chunk on a team of one).
 ///
 /// # Panics
 /// When called in a build without the kernel ([`AVAILABLE`] false) or with `D` not 2 or 3.
@@ -198,13 +235,14 @@ pub fn pair_forces_dense<const D: usize, L: LawKernel + SimdLaw>(
     ws: &mut DenseWorkspace,
     skin: f64,
     build: u64,
+    team: &Team,
     tot: &mut ForceTotals,
 ) {
     assert!(AVAILABLE && (D == 2 || D == 3), "dense kernel unavailable");
-    let threads = rayon::current_num_threads();
-    ws.plan(list, &p.pos, &l, skin, build, threads);
-    let parallel = ws.chunks.len() > 2;
-    pack(p, &mut ws.pos, parallel);
+    ws.plan(list, &p.pos, &l, skin, build, team.threads());
+    if ws.packed.take() != Some(build) {
+        pack(team, p, &mut ws.pos);
+    }
     let mut l3 = [0.0; 3];
     let mut il3 = [0.0; 3];
     l3[..D].copy_from_slice(&l);
@@ -219,24 +257,59 @@ pub fn pair_forces_dense<const D: usize, L: LawKernel + SimdLaw>(
         checked: ws.checked,
         avx512: avx512(),
     };
-    run_chunks::<L>(&ctx, &ws.chunks, &mut ws.force, &mut ws.out, parallel);
+    let bounds = &ws.chunks;
+    {
+        let force = Disjoint::new(&mut ws.force);
+        let out = Disjoint::new(&mut ws.out);
+        team.for_each(out.len(), |k| {
+            let (a, b) = (bounds[k], bounds[k + 1]);
+            // SAFETY: chunk k writes only its own slots' records and its own output
+            let (f, o) = unsafe { (force.range(a, b), &mut out.range(k, k + 1)[0]) };
+            let (e, m) = chunk::<L>(&ctx, a, b, f, &mut o.remote_j, &mut o.remote_f);
+            o.energy = e;
+            o.max_overlap = m;
+        });
+    }
+    apply_and_unpack(team, ws, &mut p.force);
     let mut energy = 0.0;
     let mut max_ov: f64 = 0.0;
     for o in &mut ws.out {
-        for (&j, f) in o.remote_j.iter().zip(&o.remote_f) {
-            let t = &mut ws.force[j as usize].0;
-            for c in 0..3 {
-                t[c] -= f.0[c];
-            }
-        }
         o.remote_j.clear();
         o.remote_f.clear();
         energy += o.energy;
         max_ov = max_ov.max(o.max_overlap);
     }
-    unpack(&mut ws.force, &mut p.force, parallel);
     tot.elastic_energy_j += energy;
     tot.max_overlap_m = tot.max_overlap_m.max(max_ov);
+}
+
+/// Each chunk on the team: the remote forces on its slots (by the plan's route, so in the
+/// order of a serial pass over the chunks), then its records into the particles' arrays,
+/// zeroing the records for the next evaluation.
+fn apply_and_unpack<const D: usize>(team: &Team, ws: &mut DenseWorkspace, force: &mut [Vec<f64>; D]) {
+    let n = ws.force.len();
+    let bounds = &ws.chunks;
+    let (route, route_start, out) = (&ws.route, &ws.route_start, &ws.out);
+    for o in out {
+        assert_eq!(o.remote_j.len(), o.remote, "remote partners differ from the plan");
+    }
+    let recs = Disjoint::new(&mut ws.force);
+    let arrays = force.each_mut().map(|v| Disjoint::new(&mut v[..n]));
+    team.for_each(out.len(), |d| {
+        let (a, b) = (bounds[d], bounds[d + 1]);
+        // SAFETY: chunk d writes only its own slots
+        let rec = unsafe { recs.range(a, b) };
+        for &(s, e) in &route[route_start[d]..route_start[d + 1]] {
+            let src = &out[s as usize];
+            let (j, f) = (src.remote_j[e as usize] as usize, &src.remote_f[e as usize]);
+            let t = &mut rec[j - a].0;
+            for c in 0..3 {
+                t[c] -= f.0[c];
+            }
+        }
+        let dst: [&mut [f64]; D] = std::array::from_fn(|c| unsafe { arrays[c].range(a, b) });
+        transpose::from_records(rec, dst);
+    });
 }
 
 /// True when the CPU runs the AVX-512 build of the kernel (detected once).
@@ -254,61 +327,63 @@ fn avx512() -> bool {
     false
 }
 
-/// `[x, y, z, r]` records from the particles' arrays.
-fn pack<const D: usize>(p: &Particles<D>, pos: &mut [Rec4], parallel: bool) {
-    let fill = |k: usize, blk: &mut [Rec4]| {
-        let a = k * BLOCK;
-        for (o, rec) in blk.iter_mut().enumerate() {
-            let i = a + o;
-            let mut r = [0.0; 4];
-            for c in 0..D {
-                r[c] = p.pos[c][i];
-            }
-            r[3] = p.radius[i];
-            rec.0 = r;
-        }
-    };
-    if parallel {
-        use rayon::prelude::*;
-        pos.par_chunks_mut(BLOCK)
-            .enumerate()
-            .for_each(|(k, b)| fill(k, b));
-    } else {
-        pos.chunks_mut(BLOCK).enumerate().for_each(|(k, b)| fill(k, b));
+/// Velocity Verlet's first half ([`kernels::kick_drift`]) in blocks on the team, each block
+/// writing its position records right after (while its positions are in cache), so that the
+/// next [`pair_forces_dense`] at the same neighbour-list `build` skips its packing pass.
+/// Returns max |v| per component, or `None` (nothing done) when the workspace is not
+/// planned for this build, thread count and number of particles: the caller then runs
+/// [`kernels::kick_drift_blocks`].
+#[allow(clippy::too_many_arguments)]
+pub fn kick_drift_pack<const D: usize>(
+    team: &Team,
+    p: &mut Particles<D>,
+    ws: &mut DenseWorkspace,
+    build: u64,
+    h: f64,
+    dt: f64,
+    g: [f64; D],
+) -> Option<[f64; D]> {
+    let n = p.len();
+    if ws.planned != Some((build, team.threads())) || ws.pos.len() != n {
+        ws.packed = None;
+        return None;
     }
+    let (size, blocks) = kernels::blocking(n);
+    let mut out = [[0.0; D]; kernels::MAX_BLOCKS];
+    {
+        let o = Disjoint::new(&mut out);
+        let xs = p.pos.each_mut().map(|v| Disjoint::new(&mut v[..n]));
+        let vs = p.vel.each_mut().map(|v| Disjoint::new(&mut v[..n]));
+        let (f, inv_m, radius) = (&p.force, &p.inv_mass[..n], &p.radius[..n]);
+        let recs = Disjoint::new(&mut ws.pos);
+        team.for_each(blocks, |k| {
+            let (a, b) = (k * size, ((k + 1) * size).min(n));
+            // SAFETY: block k touches only elements a..b and its own result
+            let (r, rec) = unsafe { (&mut o.range(k, k + 1)[0], recs.range(a, b)) };
+            let x: [&mut [f64]; D] = std::array::from_fn(|c| unsafe { xs[c].range(a, b) });
+            for c in 0..D {
+                let v = unsafe { vs[c].range(a, b) };
+                r[c] = kernels::kick_drift(x[c], v, &f[c][a..b], &inv_m[a..b], h, dt, g[c]);
+            }
+            transpose::to_records(x.each_ref().map(|s| &**s), &radius[a..b], rec);
+        });
+    }
+    ws.packed = Some(build);
+    Some(std::array::from_fn(|c| {
+        out[..blocks].iter().fold(0.0, |m: f64, r| m.max(r[c]))
+    }))
 }
 
-/// Forces from the records into the particles' arrays; the records are zeroed for the next
-/// evaluation.
-fn unpack<const D: usize>(rec: &mut [Rec4], force: &mut [Vec<f64>; D], parallel: bool) {
-    let n = rec.len();
-    let parts: [&mut [f64]; D] = force.each_mut().map(|v| &mut v[..n]);
-    unpack_range(rec, parts, parallel);
-}
-
-fn unpack_range<const D: usize>(rec: &mut [Rec4], out: [&mut [f64]; D], parallel: bool) {
-    if !parallel || rec.len() <= BLOCK {
-        for (o, r) in rec.iter_mut().enumerate() {
-            for c in 0..D {
-                out[c][o] = r.0[c];
-            }
-            *r = Rec4::default();
-        }
-        return;
-    }
-    // halve at a block boundary (no allocation: the halves are slices of the same arrays)
-    let mid = rec.len().div_ceil(2 * BLOCK) * BLOCK;
-    let (ra, rb) = rec.split_at_mut(mid);
-    let mut lo: [Option<&mut [f64]>; D] = std::array::from_fn(|_| None);
-    let mut hi: [Option<&mut [f64]>; D] = std::array::from_fn(|_| None);
-    for (c, s) in out.into_iter().enumerate() {
-        let (a, b) = s.split_at_mut(mid);
-        lo[c] = Some(a);
-        hi[c] = Some(b);
-    }
-    let lo = lo.map(|s| s.expect("every component split"));
-    let hi = hi.map(|s| s.expect("every component split"));
-    rayon::join(|| unpack_range(ra, lo, true), || unpack_range(rb, hi, true));
+/// `[x, y, z, r]` records from the particles' arrays, in blocks on the team.
+fn pack<const D: usize>(team: &Team, p: &Particles<D>, pos: &mut [Rec4]) {
+    let n = pos.len();
+    let recs = Disjoint::new(pos);
+    team.for_each(n.div_ceil(BLOCK), |k| {
+        let (a, b) = (k * BLOCK, ((k + 1) * BLOCK).min(n));
+        // SAFETY: block k writes only its own records
+        let blk = unsafe { recs.range(a, b) };
+        transpose::to_records(p.pos.each_ref().map(|s| &s[a..b]), &p.radius[a..b], blk);
+    });
 }
 
 struct Ctx<'a> {
@@ -324,39 +399,6 @@ struct Ctx<'a> {
     checked: bool,
     /// run the AVX-512 build of the kernel
     avx512: bool,
-}
-
-/// Runs chunks `out` (boundaries `bounds`, one more than chunks) on `force`, which holds
-/// exactly the slots `bounds[0]..bounds[last]`; halves the range recursively with
-/// `rayon::join` when parallel.
-fn run_chunks<L: SimdLaw>(
-    ctx: &Ctx<'_>,
-    bounds: &[usize],
-    force: &mut [Rec4],
-    out: &mut [ChunkOut],
-    parallel: bool,
-) {
-    if out.len() == 1 {
-        let (a, b) = (bounds[0], bounds[1]);
-        let o = &mut out[0];
-        let (e, m) = chunk::<L>(ctx, a, b, force, &mut o.remote_j, &mut o.remote_f);
-        o.energy = e;
-        o.max_overlap = m;
-        return;
-    }
-    let mid = out.len() / 2;
-    let (fl, fr) = force.split_at_mut(bounds[mid] - bounds[0]);
-    let (ol, or) = out.split_at_mut(mid);
-    let (bl, br) = (&bounds[..=mid], &bounds[mid..]);
-    if parallel {
-        rayon::join(
-            || run_chunks::<L>(ctx, bl, fl, ol, true),
-            || run_chunks::<L>(ctx, br, fr, or, true),
-        );
-    } else {
-        run_chunks::<L>(ctx, bl, fl, ol, false);
-        run_chunks::<L>(ctx, br, fr, or, false);
-    }
 }
 
 #[cfg(all(target_arch = "x86_64", target_feature = "avx2"))]
@@ -395,3 +437,4 @@ fn chunk<L: SimdLaw>(
 mod avx2;
 #[cfg(all(target_arch = "x86_64", target_feature = "avx2"))]
 mod avx512;
+mod transpose;
