@@ -234,6 +234,34 @@ impl Drop for Team {
     }
 }
 
+thread_local! {
+    static ONE_THREAD: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// Runs `f` with every system stepped on this thread using a team of one: for callers that
+/// run several systems in parallel themselves (a sweep's variants), so that each does not
+/// start a team of its own on the same cores.
+pub fn one_thread<R>(f: impl FnOnce() -> R) -> R {
+    struct Restore(bool);
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            ONE_THREAD.with(|c| c.set(self.0));
+        }
+    }
+    let _restore = Restore(ONE_THREAD.with(|c| c.replace(true)));
+    f()
+}
+
+/// Threads a system stepped on this thread may use: the current rayon pool's, or one inside
+/// [`one_thread`].
+pub fn threads_here() -> usize {
+    if ONE_THREAD.with(|c| c.get()) {
+        1
+    } else {
+        rayon::current_num_threads()
+    }
+}
+
 /// A slot in a `System` for its team: created on first use for the current rayon pool's
 /// thread count, recreated when that changes; a clone starts without one.
 #[derive(Default)]
@@ -365,6 +393,17 @@ mod tests {
             count.fetch_add(1, Ordering::Relaxed);
         });
         assert_eq!(count.load(Ordering::Relaxed), 64);
+    }
+
+    #[test]
+    fn one_thread_holds_inside_its_scope_only() {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(3).build().unwrap();
+        pool.install(|| {
+            assert_eq!(threads_here(), 3);
+            assert_eq!(one_thread(threads_here), 1);
+            let _ = std::panic::catch_unwind(|| one_thread(|| panic!("inside")));
+            assert_eq!(threads_here(), 3);
+        });
     }
 
     #[test]

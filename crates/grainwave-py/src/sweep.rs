@@ -201,8 +201,12 @@ pub fn sweep_rows<'py>(
                             let r = if cancel.load(Ordering::Relaxed) {
                                 Err("interrupted".to_string())
                             } else {
-                                catch(|| run_variant(&name, &text, &all, &opts, &cancel, keep))
-                                    .unwrap_or_else(|p| Err(format!("internal error in grainwave: {p}")))
+                                catch(|| {
+                                    grainwave_dem::team::one_thread(|| {
+                                        run_variant(&name, &text, &all, &opts, &cancel, keep)
+                                    })
+                                })
+                                .unwrap_or_else(|p| Err(format!("internal error in grainwave: {p}")))
                             };
                             done.fetch_add(1, Ordering::Relaxed);
                             let (chain, packing, error) = match r {

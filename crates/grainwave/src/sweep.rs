@@ -202,17 +202,26 @@ pub fn run(
     done: &(dyn Fn() + Sync),
 ) -> Vec<Row> {
     let variants = grid(axes);
+    // variants in parallel, each on one thread (a single variant may use the pool's threads)
+    let alone = variants.len() <= 1;
     variants
         .into_par_iter()
         .enumerate()
         .map(|(index, sets)| {
             let all: Vec<String> = base_sets.iter().cloned().chain(sets.iter().cloned()).collect();
-            let result = scenario::load(scenario_path, &all)
-                .map_err(RunError::from)
-                .and_then(|loaded| {
-                    let d = runs_dir.map(|dir| dir.join(format!("{index:04}")));
-                    run_variant(&loaded, opts, d.as_deref())
-                });
+            let one = || {
+                scenario::load(scenario_path, &all)
+                    .map_err(RunError::from)
+                    .and_then(|loaded| {
+                        let d = runs_dir.map(|dir| dir.join(format!("{index:04}")));
+                        run_variant(&loaded, opts, d.as_deref())
+                    })
+            };
+            let result = if alone {
+                one()
+            } else {
+                grainwave_dem::team::one_thread(one)
+            };
             done();
             match result {
                 Ok((s, arrivals)) => Row {

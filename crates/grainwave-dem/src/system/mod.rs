@@ -85,9 +85,9 @@ const PARALLEL_MIN: usize = 4096;
 
 impl<const D: usize> System<D> {
     /// The team for this step: the current rayon pool's thread count for systems of at least
-    /// [`PARALLEL_MIN`] particles, one thread otherwise.
+    /// [`PARALLEL_MIN`] particles (one inside [`crate::team::one_thread`]), one otherwise.
     pub(crate) fn team(&mut self) -> std::sync::Arc<crate::team::Team> {
-        let threads = rayon::current_num_threads();
+        let threads = crate::team::threads_here();
         let t = if threads > 1 && self.particles.len() >= PARALLEL_MIN {
             threads
         } else {
