@@ -170,14 +170,27 @@ impl DenseWorkspace {
         } else {
             (threads * CHUNKS_PER_THREAD).min(n / MIN_CHUNK).max(1)
         };
-        // cut where the cumulative cost (pairs + particles) crosses equal shares
+        // cut where the cumulative cost (pairs + particles) crosses the shares: equal shares
+        // per thread (the team's shares of the chunks), and within one the chunks shrink
+        // (costs ∝ per, per − 1, …, 1) so that the last ones a thread takes are small and the
+        // threads finish together
+        let per = want / threads.max(1);
+        let graded = per >= 2 && want == per * threads;
+        let w = |q: usize| (0..q).map(|k| (per - k) as f64).sum::<f64>();
+        let share = |m: usize| {
+            if graded {
+                ((m / per) as f64 + w(m % per) / w(per)) / threads as f64
+            } else {
+                m as f64 / want as f64
+            }
+        };
         self.chunks.clear();
         self.chunks.push(0);
         let total = (list.len() + n) as f64;
         let mut next = 1;
         for i in 0..n {
             let done = (list.start[i + 1] as usize + i + 1) as f64;
-            if next < want && done >= total * next as f64 / want as f64 {
+            if next < want && done >= total * share(next) {
                 self.chunks.push(i + 1);
                 next += 1;
             }
