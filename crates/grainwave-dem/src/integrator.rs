@@ -69,14 +69,14 @@ pub mod kernels {
     }
 
     /// Particles per block of [`kick_drift_blocks`] and [`kick_energy_blocks`] (at least; at
-    /// most [`MAX_BLOCKS`] blocks).
+    /// most [`MAX_BLOCKS`] blocks; blocks are multiples of [`GROUP`]).
     pub const BLOCK: usize = 8192;
     /// Most blocks of one loop (their results sit on the stack).
     pub const MAX_BLOCKS: usize = 256;
 
-    /// Block size and count for `n` particles: a multiple of four, depending only on `n`.
+    /// Block size and count for `n` particles: a multiple of [`GROUP`], depending only on `n`.
     pub fn blocking(n: usize) -> (usize, usize) {
-        let size = BLOCK.max(n.div_ceil(MAX_BLOCKS)).next_multiple_of(4);
+        let size = BLOCK.max(n.div_ceil(MAX_BLOCKS)).next_multiple_of(GROUP);
         (size, n.div_ceil(size))
     }
 
@@ -114,9 +114,15 @@ pub mod kernels {
         std::array::from_fn(|c| out[..blocks].iter().fold(0.0, |m: f64, r| m.max(r[c])))
     }
 
-    /// [`kick_energy`] on every component, in blocks of particles on the team's threads; the
-    /// blocks' sums are added in block order, and the blocks depend only on the number of
-    /// particles, so the result is the same on any team. Returns Σ m v² per component.
+    /// Particles per partial sum of [`kick_energy_blocks`] (a divisor of [`BLOCK`]).
+    pub const GROUP: usize = 256;
+
+    /// [`kick_energy`] on every component, in blocks of particles on the team's threads. The
+    /// energy is summed per [`GROUP`] of particles into `groups` (resized to the number of
+    /// groups), then over the groups in order: the same number on any team, and from any
+    /// other loop that fills the same groups.
+    /// Returns Σ m v² per component.
+    #[allow(clippy::too_many_arguments)]
     pub fn kick_energy_blocks<const D: usize>(
         team: &Team,
         v: [&mut [f64]; D],
@@ -125,22 +131,47 @@ pub mod kernels {
         m: &[f64],
         h: f64,
         g: [f64; D],
+        groups: &mut Vec<[f64; D]>,
     ) -> [f64; D] {
         let n = (0..D).fold(inv_m.len().min(m.len()), |n, c| n.min(v[c].len()).min(f[c].len()));
         let (size, blocks) = blocking(n);
+        groups.resize(n.div_ceil(GROUP), [0.0; D]);
         let vs = v.map(Disjoint::new);
-        let mut out = [[0.0; D]; MAX_BLOCKS];
-        let o = Disjoint::new(&mut out);
+        let gs = Disjoint::new(groups);
         team.for_each(blocks, |k| {
             let (a, b) = (k * size, ((k + 1) * size).min(n));
-            // SAFETY: block k touches only elements a..b of each velocity and its own result
-            let r = unsafe { &mut o.range(k, k + 1)[0] };
-            for c in 0..D {
-                let v = unsafe { vs[c].range(a, b) };
-                r[c] = kick_energy(v, &f[c][a..b], &inv_m[a..b], &m[a..b], h, g[c]);
-            }
+            // SAFETY: block k touches only elements a..b of each velocity and its own groups
+            // (blocks are multiples of GROUP)
+            let v: [&mut [f64]; D] = std::array::from_fn(|c| unsafe { vs[c].range(a, b) });
+            let out = unsafe { gs.range(a / GROUP, b.div_ceil(GROUP)) };
+            kick_energy_groups(v, f.map(|s| &s[a..b]), &inv_m[a..b], &m[a..b], h, g, out);
         });
-        std::array::from_fn(|c| out[..blocks].iter().fold(0.0, |e, r| e + r[c]))
+        sum_groups(groups)
+    }
+
+    /// [`kick_energy`] per [`GROUP`] of the slices (which start at a group boundary), each
+    /// group's Σ m v² per component into `out`.
+    pub fn kick_energy_groups<const D: usize>(
+        v: [&mut [f64]; D],
+        f: [&[f64]; D],
+        inv_m: &[f64],
+        m: &[f64],
+        h: f64,
+        g: [f64; D],
+        out: &mut [[f64; D]],
+    ) {
+        for (c, v) in v.into_iter().enumerate() {
+            let n = v.len();
+            for (k, vg) in v.chunks_mut(GROUP).enumerate() {
+                let (a, b) = (k * GROUP, ((k + 1) * GROUP).min(n));
+                out[k][c] = kick_energy(vg, &f[c][a..b], &inv_m[a..b], &m[a..b], h, g[c]);
+            }
+        }
+    }
+
+    /// Σ of the groups' sums in order, per component.
+    pub fn sum_groups<const D: usize>(groups: &[[f64; D]]) -> [f64; D] {
+        std::array::from_fn(|c| groups.iter().fold(0.0, |e, r| e + r[c]))
     }
 
     /// Forward Euler: x += dt·v, then v += dt(f/m + g). Returns max |v| before the kick.
@@ -206,7 +237,9 @@ mod tests {
             assert_eq!((vmax1, &x1, &v1), (vmax0, &x0, &v0), "{threads} threads");
             // kick-energy: bitwise the same on any team, and the plain loop's to round-off
             let mut vb = v.clone();
-            let [eb] = kick_energy_blocks(&team, [&mut vb], [&f], &inv_m, &m, 0.5e-3, [1.0]);
+            let mut groups = Vec::new();
+            let [eb] = kick_energy_blocks(&team, [&mut vb], [&f], &inv_m, &m, 0.5e-3, [1.0], &mut groups);
+            assert_eq!(groups.len(), n.div_ceil(GROUP));
             energies.push((eb.to_bits(), vb));
         }
         assert!(energies.windows(2).all(|w| w[0] == w[1]));
@@ -222,7 +255,7 @@ mod tests {
     fn blocks_depend_only_on_the_number_of_particles() {
         for n in [0, 1, 5, BLOCK, BLOCK + 1, 100 * BLOCK, 10_000_000] {
             let (size, count) = blocking(n);
-            assert!(size % 4 == 0 && size >= BLOCK && count <= MAX_BLOCKS);
+            assert!(size % GROUP == 0 && size >= BLOCK && count <= MAX_BLOCKS);
             assert!(count * size >= n && (count == 0 || (count - 1) * size < n), "{n}");
         }
     }

@@ -2,6 +2,7 @@
 //! generic pair loop, which the same systems take when contacts are recorded: same physics to
 //! round-off, on one and two threads, across neighbour-list rebuilds; and the Hilbert order.
 use grainwave_dem::contact::{LinearStiffness, NormalModel};
+use grainwave_dem::walls::{Wall, WallMotion};
 use grainwave_dem::{Material, Shape, SimBox, Species, System, SystemBuilder};
 
 const D_M: f64 = 3e-3;
@@ -33,6 +34,10 @@ impl Lcg {
 /// A jittered, compressed fcc packing of `cells`³ cells (4 spheres each) in a periodic cube,
 /// every nearest-neighbour pair overlapping, velocities up to `v` m/s per component.
 fn fcc(cells: usize, v: f64, skin: f64, record: bool) -> System<3> {
+    fcc_builder(cells, v, skin, record).build().unwrap()
+}
+
+fn fcc_builder(cells: usize, v: f64, skin: f64, record: bool) -> SystemBuilder<3> {
     let a = 2f64.sqrt() * D_M * (1.0 - 2e-4);
     let l = cells as f64 * a;
     let mut b = SystemBuilder::<3>::new();
@@ -55,7 +60,7 @@ fn fcc(cells: usize, v: f64, skin: f64, record: bool) -> System<3> {
         .skin(skin)
         .dt(1e-8)
         .record_contacts(record);
-    b.build().unwrap()
+    b
 }
 
 /// A compressed triangular lattice of `rows` × `cols` disks (sphere inertia) in a periodic
@@ -223,4 +228,39 @@ fn large_packings_are_stored_along_a_hilbert_curve() {
     // small systems keep the input order
     let small = fcc(4, 0.0, 3e-4, false);
     assert!(small.slots_by_id().iter().enumerate().all(|(i, &k)| i == k));
+}
+
+#[test]
+fn fused_verlet_halves_give_the_numbers_of_the_separate_passes() {
+    // without walls the step takes the positions into the kernel's records in the first
+    // Verlet half and the forces from them in the second; a wall that never touches turns
+    // that off without changing the physics
+    let (cells, v, skin, steps) = (11, 0.05, 2e-8, 40);
+    for threads in [1, 2] {
+        let mut fused = fcc(cells, v, skin, false);
+        let mut b = fcc_builder(cells, v, skin, false);
+        b.add_wall(Wall::new("far", [0.0, 0.0, -1.0], [0.0, 0.0, -1.0], WallMotion::Fixed, None).unwrap());
+        let mut separate = b.build().unwrap();
+        assert!(
+            fused.particles.len() >= 4096,
+            "large enough for a team of {threads}"
+        );
+        let (ke_f, ke_s) = pool(threads).install(|| {
+            let mut ke = (Vec::new(), Vec::new());
+            for _ in 0..steps {
+                fused.step().unwrap();
+                separate.step().unwrap();
+                ke.0.push(fused.kinetic_energy().to_bits());
+                ke.1.push(separate.kinetic_energy().to_bits());
+            }
+            ke
+        });
+        assert!(fused.neighbors().builds > 1, "the run crosses a rebuild");
+        assert_eq!(ke_f, ke_s, "{threads} threads: kinetic energy step by step");
+        assert_eq!(state(&fused), state(&separate), "{threads} threads");
+        assert_eq!(
+            fused.particles.force, separate.particles.force,
+            "{threads} threads"
+        );
+    }
 }

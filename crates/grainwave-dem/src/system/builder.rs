@@ -329,6 +329,7 @@ impl<const D: usize> SystemBuilder<D> {
             wall_bound: 0.0,
             r_min,
             team: Default::default(),
+            ke_groups: Vec::new(),
         };
         sys.rebuild()?;
         sys.pair_map = None;

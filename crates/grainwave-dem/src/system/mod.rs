@@ -78,6 +78,8 @@ pub struct System<const D: usize> {
     wall_bound: f64,
     r_min: f64,
     team: crate::team::TeamSlot,
+    /// partial sums of the kinetic energy per group of particles (scratch of the step)
+    ke_groups: Vec<[f64; D]>,
 }
 
 /// Smallest system whose step runs on several threads [particles].

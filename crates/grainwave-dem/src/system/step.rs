@@ -85,22 +85,34 @@ impl<const D: usize> System<D> {
             self.neighbors.dense.invalidate_records();
             return Err(e);
         }
+        // the dense kernel's forces straight from its records into the second Verlet half,
+        // when nothing else adds forces (no walls, no numerical damping)
+        let defer = vv && self.walls.is_empty() && self.numerical_damping == 0.0 && self.dense_selected();
+        self.neighbors.dense.defer_unpack(defer);
         self.compute_forces();
         let g1 = self.gravity.at(self.time);
         let numerical = self.apply_numerical_damping(&g1);
         let mut ke = 0.0;
         {
-            let p = &mut self.particles;
             let hv = if vv { h } else { 0.0 };
-            let per_axis = kernels::kick_energy_blocks(
-                &team,
-                p.vel.each_mut().map(|s| s.as_mut_slice()),
-                p.force.each_ref().map(|s| s.as_slice()),
-                &p.inv_mass,
-                &p.mass,
-                hv,
-                g1,
+            let (p, ws, groups) = (
+                &mut self.particles,
+                &mut self.neighbors.dense,
+                &mut self.ke_groups,
             );
+            let fused = forces::dense::unpack_kick_energy(&team, p, ws, hv, g1, groups);
+            let per_axis = fused.unwrap_or_else(|| {
+                kernels::kick_energy_blocks(
+                    &team,
+                    p.vel.each_mut().map(|s| s.as_mut_slice()),
+                    p.force.each_ref().map(|s| s.as_slice()),
+                    &p.inv_mass,
+                    &p.mass,
+                    hv,
+                    g1,
+                    groups,
+                )
+            });
             for e in per_axis {
                 ke += e;
             }

@@ -87,12 +87,23 @@ pub struct DenseWorkspace {
     /// the position records hold the current positions, written by [`kick_drift_pack`] at
     /// this neighbour-list build
     packed: Option<u64>,
+    /// the next evaluation leaves its forces in the records for [`unpack_kick_energy`]
+    defer: bool,
+    /// the records hold forces not yet unpacked
+    pending: bool,
 }
 
 impl DenseWorkspace {
     /// Forgets that the position records are current (the next evaluation packs them).
     pub fn invalidate_records(&mut self) {
         self.packed = None;
+    }
+
+    /// Whether the next evaluation leaves its forces in the records, for
+    /// [`unpack_kick_energy`] to take straight into the second Verlet half (the caller
+    /// promises to call it before anything reads or adds forces).
+    pub fn defer_unpack(&mut self, on: bool) {
+        self.defer = on;
     }
 
     /// Number of chunks of the current plan (1 on one thread).
@@ -191,7 +202,8 @@ impl DenseWorkspace {
         for i in 0..n {
             let done = (list.start[i + 1] as usize + i + 1) as f64;
             if next < want && done >= total * share(next) {
-                self.chunks.push(i + 1);
+                // at a group boundary of the kinetic-energy sums (see `unpack_kick_energy`)
+                self.chunks.push((i + 1).next_multiple_of(kernels::GROUP).min(n));
                 next += 1;
             }
         }
@@ -283,46 +295,19 @@ pub fn pair_forces_dense<const D: usize, L: LawKernel + SimdLaw>(
             o.max_overlap = m;
         });
     }
-    apply_and_unpack(team, ws, &mut p.force);
     let mut energy = 0.0;
     let mut max_ov: f64 = 0.0;
-    for o in &mut ws.out {
-        o.remote_j.clear();
-        o.remote_f.clear();
+    for o in &ws.out {
         energy += o.energy;
         max_ov = max_ov.max(o.max_overlap);
     }
+    if std::mem::take(&mut ws.defer) {
+        ws.pending = true;
+    } else {
+        fused::apply_and_unpack(team, ws, &mut p.force, None);
+    }
     tot.elastic_energy_j += energy;
     tot.max_overlap_m = tot.max_overlap_m.max(max_ov);
-}
-
-/// Each chunk on the team: the remote forces on its slots (by the plan's route, so in the
-/// order of a serial pass over the chunks), then its records into the particles' arrays,
-/// zeroing the records for the next evaluation.
-fn apply_and_unpack<const D: usize>(team: &Team, ws: &mut DenseWorkspace, force: &mut [Vec<f64>; D]) {
-    let n = ws.force.len();
-    let bounds = &ws.chunks;
-    let (route, route_start, out) = (&ws.route, &ws.route_start, &ws.out);
-    for o in out {
-        assert_eq!(o.remote_j.len(), o.remote, "remote partners differ from the plan");
-    }
-    let recs = Disjoint::new(&mut ws.force);
-    let arrays = force.each_mut().map(|v| Disjoint::new(&mut v[..n]));
-    team.for_each(out.len(), |d| {
-        let (a, b) = (bounds[d], bounds[d + 1]);
-        // SAFETY: chunk d writes only its own slots
-        let rec = unsafe { recs.range(a, b) };
-        for &(s, e) in &route[route_start[d]..route_start[d + 1]] {
-            let src = &out[s as usize];
-            let (j, f) = (src.remote_j[e as usize] as usize, &src.remote_f[e as usize]);
-            let t = &mut rec[j - a].0;
-            for c in 0..3 {
-                t[c] -= f.0[c];
-            }
-        }
-        let dst: [&mut [f64]; D] = std::array::from_fn(|c| unsafe { arrays[c].range(a, b) });
-        transpose::from_records(rec, dst);
-    });
 }
 
 /// True when the CPU runs the AVX-512 build of the kernel (detected once).
@@ -338,53 +323,6 @@ fn avx512() -> bool {
     }
     #[cfg(not(target_arch = "x86_64"))]
     false
-}
-
-/// Velocity Verlet's first half ([`kernels::kick_drift`]) in blocks on the team, each block
-/// writing its position records right after (while its positions are in cache), so that the
-/// next [`pair_forces_dense`] at the same neighbour-list `build` skips its packing pass.
-/// Returns max |v| per component, or `None` (nothing done) when the workspace is not
-/// planned for this build, thread count and number of particles: the caller then runs
-/// [`kernels::kick_drift_blocks`].
-#[allow(clippy::too_many_arguments)]
-pub fn kick_drift_pack<const D: usize>(
-    team: &Team,
-    p: &mut Particles<D>,
-    ws: &mut DenseWorkspace,
-    build: u64,
-    h: f64,
-    dt: f64,
-    g: [f64; D],
-) -> Option<[f64; D]> {
-    let n = p.len();
-    if ws.planned != Some((build, team.threads())) || ws.pos.len() != n {
-        ws.packed = None;
-        return None;
-    }
-    let (size, blocks) = kernels::blocking(n);
-    let mut out = [[0.0; D]; kernels::MAX_BLOCKS];
-    {
-        let o = Disjoint::new(&mut out);
-        let xs = p.pos.each_mut().map(|v| Disjoint::new(&mut v[..n]));
-        let vs = p.vel.each_mut().map(|v| Disjoint::new(&mut v[..n]));
-        let (f, inv_m, radius) = (&p.force, &p.inv_mass[..n], &p.radius[..n]);
-        let recs = Disjoint::new(&mut ws.pos);
-        team.for_each(blocks, |k| {
-            let (a, b) = (k * size, ((k + 1) * size).min(n));
-            // SAFETY: block k touches only elements a..b and its own result
-            let (r, rec) = unsafe { (&mut o.range(k, k + 1)[0], recs.range(a, b)) };
-            let x: [&mut [f64]; D] = std::array::from_fn(|c| unsafe { xs[c].range(a, b) });
-            for c in 0..D {
-                let v = unsafe { vs[c].range(a, b) };
-                r[c] = kernels::kick_drift(x[c], v, &f[c][a..b], &inv_m[a..b], h, dt, g[c]);
-            }
-            transpose::to_records(x.each_ref().map(|s| &**s), &radius[a..b], rec);
-        });
-    }
-    ws.packed = Some(build);
-    Some(std::array::from_fn(|c| {
-        out[..blocks].iter().fold(0.0, |m: f64, r| m.max(r[c]))
-    }))
 }
 
 /// `[x, y, z, r]` records from the particles' arrays, in blocks on the team.
@@ -450,4 +388,6 @@ fn chunk<L: SimdLaw>(
 mod avx2;
 #[cfg(all(target_arch = "x86_64", target_feature = "avx2"))]
 mod avx512;
+mod fused;
 mod transpose;
+pub use fused::{kick_drift_pack, unpack_kick_energy};

@@ -1,0 +1,143 @@
+//! The Verlet halves fused with the dense kernel's records: the first half writes the
+//! position records as it moves each block, the second takes the forces straight from the
+//! force records (after the cross-chunk forces), so neither reads the particles' arrays
+//! again in a pass of its own.
+use super::{DenseWorkspace, transpose};
+use crate::Particles;
+use crate::integrator::kernels;
+use crate::team::{Disjoint, Team};
+
+/// Velocity Verlet's first half ([`kernels::kick_drift`]) in blocks on the team, each block
+/// writing its position records right after (while its positions are in cache), so that the
+/// next [`pair_forces_dense`] at the same neighbour-list `build` skips its packing pass.
+/// Returns max |v| per component, or `None` (nothing done) when the workspace is not
+/// planned for this build, thread count and number of particles: the caller then runs
+/// [`kernels::kick_drift_blocks`].
+#[allow(clippy::too_many_arguments)]
+pub fn kick_drift_pack<const D: usize>(
+    team: &Team,
+    p: &mut Particles<D>,
+    ws: &mut DenseWorkspace,
+    build: u64,
+    h: f64,
+    dt: f64,
+    g: [f64; D],
+) -> Option<[f64; D]> {
+    let n = p.len();
+    if ws.planned != Some((build, team.threads())) || ws.pos.len() != n {
+        ws.packed = None;
+        return None;
+    }
+    let (size, blocks) = kernels::blocking(n);
+    let mut out = [[0.0; D]; kernels::MAX_BLOCKS];
+    {
+        let o = Disjoint::new(&mut out);
+        let xs = p.pos.each_mut().map(|v| Disjoint::new(&mut v[..n]));
+        let vs = p.vel.each_mut().map(|v| Disjoint::new(&mut v[..n]));
+        let (f, inv_m, radius) = (&p.force, &p.inv_mass[..n], &p.radius[..n]);
+        let recs = Disjoint::new(&mut ws.pos);
+        team.for_each(blocks, |k| {
+            let (a, b) = (k * size, ((k + 1) * size).min(n));
+            // SAFETY: block k touches only elements a..b and its own result
+            let (r, rec) = unsafe { (&mut o.range(k, k + 1)[0], recs.range(a, b)) };
+            let x: [&mut [f64]; D] = std::array::from_fn(|c| unsafe { xs[c].range(a, b) });
+            for c in 0..D {
+                let v = unsafe { vs[c].range(a, b) };
+                r[c] = kernels::kick_drift(x[c], v, &f[c][a..b], &inv_m[a..b], h, dt, g[c]);
+            }
+            transpose::to_records(x.each_ref().map(|s| &**s), &radius[a..b], rec);
+        });
+    }
+    ws.packed = Some(build);
+    Some(std::array::from_fn(|c| {
+        out[..blocks].iter().fold(0.0, |m: f64, r| m.max(r[c]))
+    }))
+}
+
+/// The second Verlet half of [`kernels::kick_energy_blocks`], taking the forces of the last
+/// evaluation (made with [`DenseWorkspace::defer_unpack`]) from the records: per chunk, the
+/// cross-chunk forces, the records into `p.force`, then v += h(f/m + g) and Σ m v² per
+/// [`kernels::GROUP`] into `groups` (chunks start at group boundaries), summed in order:
+/// the same numbers as `kick_energy_blocks` after an ordinary evaluation. Returns `None`
+/// (nothing done) when no forces are pending.
+pub fn unpack_kick_energy<const D: usize>(
+    team: &Team,
+    p: &mut Particles<D>,
+    ws: &mut DenseWorkspace,
+    h: f64,
+    g: [f64; D],
+    groups: &mut Vec<[f64; D]>,
+) -> Option<[f64; D]> {
+    if !std::mem::take(&mut ws.pending) {
+        return None;
+    }
+    let n = p.len();
+    groups.resize(n.div_ceil(kernels::GROUP), [0.0; D]);
+    let kick = Kick {
+        v: p.vel.each_mut().map(|v| Disjoint::new(&mut v[..n])),
+        inv_m: &p.inv_mass[..n],
+        m: &p.mass[..n],
+        h,
+        g,
+        groups: Disjoint::new(groups),
+    };
+    apply_and_unpack(team, ws, &mut p.force, Some(kick));
+    Some(kernels::sum_groups(groups))
+}
+
+/// What [`apply_and_unpack`] does after unpacking a chunk: the second Verlet half.
+pub(super) struct Kick<'a, const D: usize> {
+    v: [Disjoint<f64>; D],
+    inv_m: &'a [f64],
+    m: &'a [f64],
+    h: f64,
+    g: [f64; D],
+    groups: Disjoint<[f64; D]>,
+}
+
+/// Each chunk on the team: the remote forces on its slots (by the plan's route, so in the
+/// order of a serial pass over the chunks), then its records into the particles' arrays,
+/// zeroing the records for the next evaluation, then `kick` on its slots if given.
+pub(super) fn apply_and_unpack<const D: usize>(
+    team: &Team,
+    ws: &mut DenseWorkspace,
+    force: &mut [Vec<f64>; D],
+    kick: Option<Kick<'_, D>>,
+) {
+    let n = ws.force.len();
+    let bounds = &ws.chunks;
+    let (route, route_start, out) = (&ws.route, &ws.route_start, &ws.out);
+    for o in out {
+        assert_eq!(o.remote_j.len(), o.remote, "remote partners differ from the plan");
+    }
+    let recs = Disjoint::new(&mut ws.force);
+    let arrays = force.each_mut().map(|v| Disjoint::new(&mut v[..n]));
+    team.for_each(out.len(), |d| {
+        let (a, b) = (bounds[d], bounds[d + 1]);
+        // SAFETY: chunk d writes only its own slots (and groups: chunks start at group
+        // boundaries)
+        let rec = unsafe { recs.range(a, b) };
+        for &(s, e) in &route[route_start[d]..route_start[d + 1]] {
+            let src = &out[s as usize];
+            let (j, f) = (src.remote_j[e as usize] as usize, &src.remote_f[e as usize]);
+            let t = &mut rec[j - a].0;
+            for c in 0..3 {
+                t[c] -= f.0[c];
+            }
+        }
+        let dst: [&mut [f64]; D] = std::array::from_fn(|c| unsafe { arrays[c].range(a, b) });
+        transpose::from_records(rec, dst);
+        if let Some(k) = &kick {
+            let gr = kernels::GROUP;
+            debug_assert!(a % gr == 0);
+            let v: [&mut [f64]; D] = std::array::from_fn(|c| unsafe { k.v[c].range(a, b) });
+            let f: [&[f64]; D] = std::array::from_fn(|c| unsafe { &*arrays[c].range(a, b) });
+            let out = unsafe { k.groups.range(a / gr, b.div_ceil(gr)) };
+            kernels::kick_energy_groups(v, f, &k.inv_m[a..b], &k.m[a..b], k.h, k.g, out);
+        }
+    });
+    for o in &mut ws.out {
+        o.remote_j.clear();
+        o.remote_f.clear();
+    }
+}
