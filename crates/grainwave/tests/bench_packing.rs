@@ -173,42 +173,50 @@ fn shared_packing_matches_lammps() {
         eprintln!("skipped: {} not found", f.display());
         return;
     }
-    let v = json(&run(&[
-        "bench",
-        "packing",
-        f.to_str().unwrap(),
-        "--steps",
-        "500",
-        "--threads",
-        "1",
-        "--json",
-    ]));
-    let n = num(&v, "particles") as usize;
-    assert_eq!(n, 108_000);
-    let ke = num(&v, "kinetic_energy_j");
-    assert_eq!(format!("{ke:.7e}"), "5.2855345e-3", "kinetic energy {ke:e} J");
-    assert_eq!(
-        format!("{:.7e}", num(&v, "kinetic_energy_initial_j")),
-        "5.7034045e-4"
-    );
-    // the regression guard: pair evaluations and rebuilds
-    let pairs = num(&v, "pair_evaluations_per_step") as usize;
-    assert!(
-        (6 * n..=6 * n + n / 100).contains(&pairs),
-        "{pairs} pair evaluations per step for {n} spheres (12 contacts each: {})",
-        6 * n
-    );
-    assert!(num(&v, "contacts") as usize >= 6 * n - n / 100);
-    assert_eq!(
-        num(&v, "neighbor_rebuilds"),
-        0.0,
-        "the grains move far less than half the skin"
-    );
-    assert!(num(&v, "relative_energy_error") < 1e-6);
-    // memory: the release build peaks at about 380 bytes per particle on one thread (the
-    // issue's target: 400); VmHWM also counts this test build's larger binary, so the guard
-    // leaves room for that and catches a real regression (an extra array per pair or particle)
-    if let Some(b) = v["peak_rss_bytes_per_particle"].as_f64() {
-        assert!(b <= 450.0, "peak RSS {b} bytes per particle");
+    for threads in ["1", "2"] {
+        let v = json(&run(&[
+            "bench",
+            "packing",
+            f.to_str().unwrap(),
+            "--steps",
+            "500",
+            "--threads",
+            threads,
+            "--json",
+        ]));
+        let n = num(&v, "particles") as usize;
+        assert_eq!(n, 108_000);
+        let ke = num(&v, "kinetic_energy_j");
+        assert_eq!(format!("{ke:.7e}"), "5.2855345e-3", "kinetic energy {ke:e} J");
+        assert_eq!(
+            format!("{:.7e}", num(&v, "kinetic_energy_initial_j")),
+            "5.7034045e-4"
+        );
+        // the regression guard: pair evaluations and rebuilds
+        let pairs = num(&v, "pair_evaluations_per_step") as usize;
+        assert!(
+            (6 * n..=6 * n + n / 100).contains(&pairs),
+            "{pairs} pair evaluations per step for {n} spheres (12 contacts each: {})",
+            6 * n
+        );
+        assert!(num(&v, "contacts") as usize >= 6 * n - n / 100);
+        assert_eq!(
+            num(&v, "neighbor_rebuilds"),
+            0.0,
+            "the grains move far less than half the skin"
+        );
+        assert!(num(&v, "relative_energy_error") < 1e-6);
+        // memory: the release build peaks at about 380 (one thread) and 400 (two) bytes per
+        // particle (the target: 400); VmHWM also counts this test build's larger binary,
+        // so the guard leaves room for that and catches a real regression (an extra array per
+        // pair or particle); the engine's own arrays are counted exactly
+        if let Some(b) = v["peak_rss_bytes_per_particle"].as_f64() {
+            assert!(b <= 450.0, "{threads} threads: peak RSS {b} bytes per particle");
+        }
+        let engine = num(&v, "engine_bytes") / n as f64;
+        assert!(
+            engine <= 370.0,
+            "{threads} threads: the engine holds {engine} bytes per particle"
+        );
     }
 }

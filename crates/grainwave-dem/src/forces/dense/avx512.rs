@@ -2,12 +2,12 @@
 //!
 //! Unlike the four-lane kernel, it does not take the pairs particle by particle: it runs
 //! over the chunk's half list in flat blocks of eight consecutive pairs (which may belong to
-//! several particles `i`), gathers both records of each pair, and adds each pair's force to
-//! `i` and subtracts it from `j` in pair order. Every block has the same shape (all eight
-//! lanes used, a fixed sequence of loads and stores, the minimum image applied to every
-//! lane: it is exactly `d` itself when `|d| < L/2`), so the loop has no data-dependent
-//! branch; only the chunk's last block has masked lanes (they use slot `a` for both
-//! partners and carry a zero force). The per-pair `i` comes from
+//! several particles `i`), gathers both records of each pair, subtracts each pair's force
+//! from `j` in pair order and sums it on `i` in a register until the pairs move on to the
+//! next particle. Every block has the same shape (all eight lanes used, the minimum image
+//! applied to every lane: it is exactly `d` itself when `|d| < L/2`), the only
+//! data-dependent branch being "same `i` as the previous pair"; only the chunk's last block
+//! has masked lanes (they use slot `a` for both partners and carry a zero force). The per-pair `i` comes from
 //! [`super::DenseWorkspace`].
 use super::{Ctx, Rec4, SimdLaw};
 use std::arch::x86_64::*;
@@ -52,6 +52,10 @@ unsafe fn gather(pos: *const Rec4, idx: &[u32; 8]) -> [__m512d; 4] {
 
 /// Running sums and loop constants of one chunk.
 struct Acc {
+    /// the particle whose pairs are being summed (pairs come in ascending `i`) and its sum
+    /// so far, added to its record when the next particle's pairs begin
+    cur: usize,
+    fi: __m256d,
     energy: __m512d,
     max_ov: __m512d,
     l: [__m512d; 3],
@@ -134,15 +138,13 @@ unsafe fn block<L: SimdLaw>(
         let top = _mm256_reduce_max_epu32(jv) as usize;
         if top < end {
             for t in 0..8 {
-                let di = f0.wrapping_add(idx[t] as usize);
-                _mm256_store_pd(di as *mut f64, _mm256_add_pd(ld(di), per[t]));
+                sum_i(acc, idx[t] as usize, per[t], f0);
                 let dj = f0.wrapping_add(jdx[t] as usize);
                 _mm256_store_pd(dj as *mut f64, _mm256_sub_pd(ld(dj), per[t]));
             }
         } else {
             for t in 0..8 {
-                let di = f0.wrapping_add(idx[t] as usize);
-                _mm256_store_pd(di as *mut f64, _mm256_add_pd(ld(di), per[t]));
+                sum_i(acc, idx[t] as usize, per[t], f0);
                 let j = jdx[t] as usize;
                 if j < end {
                     let dj = f0.wrapping_add(j);
@@ -155,6 +157,31 @@ unsafe fn block<L: SimdLaw>(
                 }
             }
         }
+    }
+}
+
+/// Adds a pair's force `f` to particle `i`: in a register while the pairs stay with the
+/// same particle (no chain of loads and stores through its record), into the record of the
+/// previous particle when they move on. `f0` points at slot 0 of the records.
+#[inline(always)]
+unsafe fn sum_i(acc: &mut Acc, i: usize, f: __m256d, f0: *mut Rec4) {
+    unsafe {
+        if i == acc.cur {
+            acc.fi = _mm256_add_pd(acc.fi, f);
+        } else {
+            flush_i(acc, f0);
+            acc.cur = i;
+            acc.fi = f;
+        }
+    }
+}
+
+/// Adds the running sum of [`Acc::cur`] to its record.
+#[inline(always)]
+unsafe fn flush_i(acc: &Acc, f0: *mut Rec4) {
+    unsafe {
+        let d = f0.wrapping_add(acc.cur);
+        _mm256_store_pd(d as *mut f64, _mm256_add_pd(ld(d), acc.fi));
     }
 }
 
@@ -187,6 +214,8 @@ pub(super) unsafe fn chunk<L: SimdLaw>(
         let (q0, q1) = (start[a] as usize, start[b] as usize);
         assert!(q0 <= q1 && q1 <= len);
         let mut acc = Acc {
+            cur: a,
+            fi: _mm256_setzero_pd(),
             energy: _mm512_setzero_pd(),
             max_ov: _mm512_setzero_pd(),
             l: [0, 1, 2].map(|c| _mm512_set1_pd(ctx.l[c])),
@@ -202,6 +231,7 @@ pub(super) unsafe fn chunk<L: SimdLaw>(
             let valid = ((1u32 << (q1 - q)) - 1) as __mmask8;
             block::<L>(ctx, q, valid, &mut acc, a, b, fp, remote_j, remote_f);
         }
+        flush_i(&acc, fp.wrapping_sub(a));
         let mut e = [0.0; 8];
         let mut m = [0.0; 8];
         _mm512_storeu_pd(e.as_mut_ptr(), acc.energy);

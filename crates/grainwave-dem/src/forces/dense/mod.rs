@@ -48,7 +48,7 @@ pub struct Rec4(pub [f64; 4]);
 /// Smallest chunk worth a thread of its own [particles].
 const MIN_CHUNK: usize = 2048;
 /// Chunks per thread (a few, so that work stealing evens out a busy core).
-const CHUNKS_PER_THREAD: usize = 4;
+const CHUNKS_PER_THREAD: usize = 3;
 /// Block of slots for the packing and unpacking passes.
 const BLOCK: usize = 8192;
 
@@ -214,30 +214,41 @@ impl DenseWorkspace {
         let c = self.chunks.len() - 1;
         self.out.resize_with(c, ChunkOut::default);
         self.out.truncate(c);
-        let mut by_dest: Vec<Vec<(u32, u32)>> = vec![Vec::new(); c];
+        // the route, sorted by destination chunk without a second copy: count, then fill
+        let chunk_of = |j: usize| self.chunks.partition_point(|&s| s <= j) - 1;
+        self.route_start.clear();
+        self.route_start.resize(c + 1, 0);
         for (k, o) in self.out.iter_mut().enumerate() {
             let (a, b) = (self.chunks[k], self.chunks[k + 1]);
             let (p0, p1) = (list.start[a] as usize, list.start[b] as usize);
-            let mut remote = 0u32;
+            let mut remote = 0;
             for &j in &list.j[p0..p1] {
                 if j as usize >= b {
-                    // the chunk holding slot j (chunks after k)
-                    let d = self.chunks.partition_point(|&s| s <= j as usize) - 1;
-                    by_dest[d].push((k as u32, remote));
+                    self.route_start[chunk_of(j as usize) + 1] += 1;
                     remote += 1;
                 }
             }
-            o.remote = remote as usize;
-            o.remote_j = Vec::with_capacity(o.remote);
-            o.remote_f = Vec::with_capacity(o.remote);
+            o.remote = remote;
+            o.remote_j = Vec::with_capacity(remote);
+            o.remote_f = Vec::with_capacity(remote);
         }
+        for d in 0..c {
+            self.route_start[d + 1] += self.route_start[d];
+        }
+        let mut fill = self.route_start.clone();
         self.route.clear();
-        self.route_start.clear();
-        self.route_start.push(0);
-        for d in by_dest {
-            self.route.extend(d);
-            self.route_start.push(self.route.len());
+        self.route.resize(self.route_start[c], (0, 0));
+        for k in 0..c {
+            let (a, b) = (self.chunks[k], self.chunks[k + 1]);
+            let (p0, p1) = (list.start[a] as usize, list.start[b] as usize);
+            let remote = list.j[p0..p1].iter().filter(|&&j| j as usize >= b);
+            for (e, &j) in remote.enumerate() {
+                let d = chunk_of(j as usize);
+                self.route[fill[d]] = (k as u32, e as u32);
+                fill[d] += 1;
+            }
         }
+        self.route.shrink_to_fit();
         self.planned = Some((build, threads));
     }
 }
