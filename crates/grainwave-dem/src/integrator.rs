@@ -98,6 +98,14 @@ pub mod kernels {
             n.min(x[c].len()).min(v[c].len()).min(f[c].len())
         });
         let (size, blocks) = blocking(n);
+        if blocks <= 1 {
+            // one block: no per-block results to keep
+            let mut out = [0.0; D];
+            for (c, (x, v)) in x.into_iter().zip(v).enumerate() {
+                out[c] = kick_drift(&mut x[..n], &mut v[..n], &f[c][..n], &inv_m[..n], h, dt, g[c]);
+            }
+            return out;
+        }
         let xs = x.map(Disjoint::new);
         let vs = v.map(Disjoint::new);
         let mut out = [[0.0; D]; MAX_BLOCKS];
@@ -136,6 +144,11 @@ pub mod kernels {
         let n = (0..D).fold(inv_m.len().min(m.len()), |n, c| n.min(v[c].len()).min(f[c].len()));
         let (size, blocks) = blocking(n);
         groups.resize(n.div_ceil(GROUP), [0.0; D]);
+        if blocks <= 1 {
+            let v = v.map(|s| &mut s[..n]);
+            kick_energy_groups(v, f.map(|s| &s[..n]), &inv_m[..n], &m[..n], h, g, groups);
+            return sum_groups(groups);
+        }
         let vs = v.map(Disjoint::new);
         let gs = Disjoint::new(groups);
         team.for_each(blocks, |k| {
