@@ -36,6 +36,8 @@ struct Shared {
     stop: AtomicBool,
     /// an item panicked on a worker during the current loop
     panicked: AtomicBool,
+    /// a loop is running (a loop started from inside one runs on its caller alone)
+    busy: AtomicBool,
     job: Mutex<Option<SendJob>>,
     /// sleeping workers wait here
     sleep: Mutex<()>,
@@ -78,6 +80,7 @@ impl Team {
             finished: AtomicUsize::new(0),
             stop: AtomicBool::new(false),
             panicked: AtomicBool::new(false),
+            busy: AtomicBool::new(false),
             job: Mutex::new(None),
             sleep: Mutex::new(()),
             wake: Condvar::new(),
@@ -114,13 +117,14 @@ impl Team {
     }
 
     /// Runs `f(item)` for every item of `0..items`, each exactly once, on the team's threads;
-    /// returns when all are done. On a team of one thread, in item order on the caller.
+    /// returns when all are done. On a team of one thread, or when called from inside another
+    /// loop of the same team (or from two threads at once), in item order on the caller.
     pub fn for_each<F: Fn(usize) + Sync>(&self, items: usize, f: F) {
-        if self.workers.is_empty() || items <= 1 {
+        let s = &*self.shared;
+        if self.workers.is_empty() || items <= 1 || s.busy.swap(true, Ordering::Acquire) {
             (0..items).for_each(f);
             return;
         }
-        let s = &*self.shared;
         let body: &(dyn Fn(usize) + Sync) = &f;
         // SAFETY (lifetime erasure): the workers use the job only between the epoch increment
         // below and their `finished` increment, and this function returns only after every
@@ -149,6 +153,7 @@ impl Team {
             std::hint::spin_loop();
         }
         *s.job.lock().unwrap_or_else(|e| e.into_inner()) = None;
+        s.busy.store(false, Ordering::Release);
         if let Err(p) = mine {
             std::panic::resume_unwind(p);
         }
@@ -363,6 +368,18 @@ mod tests {
                 assert_eq!(out, want, "threads {threads} round {round}");
             }
         }
+    }
+
+    #[test]
+    fn a_loop_inside_a_loop_runs_on_its_caller() {
+        let team = Team::new(2);
+        let count = AtomicUsize::new(0);
+        team.for_each(4, |_| {
+            team.for_each(5, |_| {
+                count.fetch_add(1, Ordering::Relaxed);
+            });
+        });
+        assert_eq!(count.load(Ordering::Relaxed), 20);
     }
 
     #[test]
