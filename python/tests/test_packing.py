@@ -133,30 +133,23 @@ def test_ctrl_c_interrupts_a_packing_run_without_writing_and_other_threads_run(t
             ticks.append(time.monotonic())
             time.sleep(0.005)
 
-    done = threading.Event()
-
-    def ctrl_c():
-        # Ctrl-C at 0.5 s, pressed again every 2 s should one be missed (a CI run once
-        # hung here: the run went on after a single SIGINT; not reproduced since)
-        if not done.wait(0.5):
-            os.kill(os.getpid(), signal.SIGINT)
-        while not done.wait(2.0):
-            os.kill(os.getpid(), signal.SIGINT)
-
     th = threading.Thread(target=other)
-    presser = threading.Thread(target=ctrl_c)
+    timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
     out = tmp_path / "interrupted"
+    # Python's Ctrl-C handler, even where the test runner was started with SIGINT ignored
+    # (a background job of a shell without job control): then Python installs none
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     t0 = time.monotonic()
     th.start()
-    presser.start()
+    timer.start()
     try:
         with pytest.raises(KeyboardInterrupt):
             sc.run(progress=False, out=out)
     finally:
-        done.set()
+        timer.cancel()
         stop.set()
         th.join()
-        presser.join()
+        signal.signal(signal.SIGINT, previous)
     assert time.monotonic() - t0 < 30
     assert not out.exists()
     # the GIL was released: the other thread kept ticking during the run

@@ -9,7 +9,7 @@ use crate::team::{Disjoint, Team};
 
 /// Velocity Verlet's first half ([`kernels::kick_drift`]) in blocks on the team, each block
 /// writing its position records right after (while its positions are in cache), so that the
-/// next [`pair_forces_dense`] at the same neighbour-list `build` skips its packing pass.
+/// next [`super::pair_forces_dense`] at the same neighbour-list `build` skips its packing pass.
 /// Returns max |v| per component, or `None` (nothing done) when the workspace is not
 /// planned for this build, thread count and number of particles: the caller then runs
 /// [`kernels::kick_drift_blocks`].
