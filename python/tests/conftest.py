@@ -3,10 +3,16 @@ from __future__ import annotations
 
 import os
 import shutil
+import signal
 import subprocess
 from pathlib import Path
 
 import pytest
+
+# The Ctrl-C tests send SIGINT to this process. A runner started with SIGINT ignored (a
+# background job of a shell without job control) gets no Python handler for it, so install
+# Python's own.
+signal.signal(signal.SIGINT, signal.default_int_handler)
 
 ROOT = Path(__file__).resolve().parents[2]
 SHARED = ROOT.parent / "shared"
