@@ -38,6 +38,11 @@ fn fcc(cells: usize, v: f64, skin: f64, record: bool) -> System<3> {
 }
 
 fn fcc_builder(cells: usize, v: f64, skin: f64, record: bool) -> SystemBuilder<3> {
+    fcc_spread(cells, v, skin, record, 1e-5)
+}
+
+/// [`fcc_builder`] with radii spread by `spread` (relative; 0: all equal).
+fn fcc_spread(cells: usize, v: f64, skin: f64, record: bool, spread: f64) -> SystemBuilder<3> {
     let a = 2f64.sqrt() * D_M * (1.0 - 2e-4);
     let l = cells as f64 * a;
     let mut b = SystemBuilder::<3>::new();
@@ -50,7 +55,7 @@ fn fcc_builder(cells: usize, v: f64, skin: f64, record: bool) -> SystemBuilder<3
                     let x = [i as f64 + off[0], j as f64 + off[1], k as f64 + off[2]]
                         .map(|c| (c * a + 1e-5 * D_M * rnd.next()).rem_euclid(l));
                     let u = [v * rnd.next(), v * rnd.next(), v * rnd.next()];
-                    b.add_particle(x, u, 0.5 * D_M * (1.0 + 1e-5 * rnd.next()), s, None);
+                    b.add_particle(x, u, 0.5 * D_M * (1.0 + spread * rnd.next()), s, None);
                 }
             }
         }
@@ -263,4 +268,149 @@ fn fused_verlet_halves_give_the_numbers_of_the_separate_passes() {
             "{threads} threads"
         );
     }
+}
+
+#[test]
+fn advance_gives_the_numbers_of_single_steps() {
+    // `advance` runs the second half of each step and the first half of the next as one
+    // pass; the states, forces and energies must be those of single steps, bitwise, across
+    // neighbour rebuilds, on one and two threads, in 3-D and 2-D
+    let (cells, v, skin) = (11, 0.05, 2e-8);
+    let pieces = [1u64, 2, 7, 30];
+    let steps: u64 = pieces.iter().sum();
+    for threads in [1, 2] {
+        let mut single = fcc(cells, v, skin, false);
+        let mut joined = fcc(cells, v, skin, false);
+        pool(threads).install(|| {
+            for &k in &pieces {
+                for _ in 0..k {
+                    single.step().unwrap();
+                }
+                joined.advance(k).unwrap();
+                let (a, b) = (single.kinetic_energy(), joined.kinetic_energy());
+                assert_eq!(a.to_bits(), b.to_bits(), "{threads} threads: KE after {k}");
+                assert_eq!(single.energy_error().to_bits(), joined.energy_error().to_bits());
+                assert_eq!(state(&single), state(&joined), "{threads} threads");
+                assert_eq!(
+                    single.particles.force, joined.particles.force,
+                    "{threads} threads"
+                );
+            }
+        });
+        assert!(joined.neighbors().builds > 1, "the run crosses a rebuild");
+        assert_eq!(joined.step_count, steps);
+        let joins = steps - pieces.len() as u64;
+        assert_eq!(
+            joined.neighbors().dense().joined_passes(),
+            joins,
+            "every join fused"
+        );
+        assert_eq!(single.neighbors().dense().joined_passes(), 0);
+    }
+    let mut single = hex2d(80, 80, 0.05, 2e-8, false);
+    let mut joined = hex2d(80, 80, 0.05, 2e-8, false);
+    for _ in 0..25 {
+        single.step().unwrap();
+    }
+    joined.advance(25).unwrap();
+    assert_eq!(state(&single), state(&joined));
+    assert_eq!(single.particles.force, joined.particles.force);
+    assert_eq!(
+        single.kinetic_energy().to_bits(),
+        joined.kinetic_energy().to_bits()
+    );
+    assert_eq!(joined.neighbors().dense().joined_passes(), 24);
+}
+
+#[test]
+fn a_shared_stiffness_is_stored_once() {
+    // equal spheres of one material: one stiffness for every pair, not stored per pair; the
+    // dense kernels (broadcast) and the generic loop (per-pair accessor) agree as with a
+    // stored list; unequal radii store one per pair
+    let (cells, v, skin, steps) = (9, 2.0, 2e-6, 200);
+    let mut generic = fcc_spread(cells, v, skin, true, 0.0).build().unwrap();
+    let mut dense = fcc_spread(cells, v, skin, false, 0.0).build().unwrap();
+    let poly = fcc_spread(cells, v, skin, false, 1e-5).build().unwrap();
+    // a second material on every other sphere of a short row: no shared E*, one stiffness
+    // per pair
+    let mixed = {
+        let mut b = SystemBuilder::<3>::new();
+        let mut steel = glass();
+        steel.name = "steel".into();
+        steel.material.young_modulus_pa = 200e9;
+        let s = [b.add_species(glass()), b.add_species(steel)];
+        // a tetrahedron (every pair touching: not a chain) of edge 0.999 D
+        let a = 0.999 * D_M / 8f64.sqrt();
+        let corners = [
+            [1.0, 1.0, 1.0],
+            [1.0, -1.0, -1.0],
+            [-1.0, 1.0, -1.0],
+            [-1.0, -1.0, 1.0],
+        ];
+        for (i, c) in corners.iter().enumerate() {
+            b.add_particle(c.map(|x| x * a), [0.0; 3], 0.5 * D_M, s[i % 2], None);
+        }
+        b.contact(NormalModel::Hertz, 1.0).dt(1e-8);
+        b.build().unwrap()
+    };
+    let (one, many, each) = (
+        &dense.neighbors().pairs,
+        &poly.neighbors().pairs,
+        &mixed.neighbors().pairs,
+    );
+    assert!(one.uniform_stiffness().is_some() && one.stiffnesses().is_empty());
+    assert!(
+        many.uniform_stiffness().is_none() && many.hertz_scale().is_some() && many.stiffnesses().is_empty()
+    );
+    assert!(
+        each.uniform_stiffness().is_none()
+            && each.hertz_scale().is_none()
+            && each.stiffnesses().len() == each.len()
+    );
+    assert_eq!(one.len(), many.len());
+    assert_eq!(each.len(), 6);
+    assert!(!mixed.neighbors().is_chain());
+    // from the radii: the law's number, bitwise
+    let p = &poly.particles;
+    for i in 0..p.len() {
+        for q in many.start[i] as usize..many.start[i + 1] as usize {
+            let j = many.j[q] as usize;
+            let law = poly.laws().pair(
+                p.species[i],
+                p.radius[i],
+                p.mass[i],
+                p.species[j],
+                p.radius[j],
+                p.mass[j],
+            );
+            assert_eq!(
+                many.stiffness(q, i, j, &p.radius).to_bits(),
+                law.k.to_bits(),
+                "pair {q}"
+            );
+        }
+    }
+    let k = one.uniform_stiffness().unwrap();
+    let want = (4.0 / 3.0)
+        * {
+            // Hertz: (4/3) E* √R*, E* = E / (2(1 − ν²)), R* = R/2
+            let m = glass().material;
+            m.young_modulus_pa / (2.0 * (1.0 - m.poisson_ratio.powi(2)))
+        }
+        * (0.25 * D_M).sqrt();
+    assert!((k - want).abs() <= 1e-12 * want, "k = {k:e}, Hertz {want:e}");
+    let e0 = dense.total_energy();
+    pool(1).install(|| {
+        run(&mut generic, steps);
+        run(&mut dense, steps);
+    });
+    assert!(dense.neighbors().builds >= 2);
+    assert!(
+        dense.neighbors().pairs.uniform_stiffness().is_some(),
+        "still shared after rebuilds"
+    );
+    let (dv, dx) = diff::<3>(&state(&generic), &state(&dense));
+    assert!(dv < 1e-9 && dx < 1e-15, "dense vs generic: {dv:e}, {dx:e} m");
+    let err = (dense.total_energy() - e0).abs() / e0;
+    assert!(err < 1e-5, "energy error {err:e}");
 }

@@ -180,6 +180,9 @@ pub struct PackingBench {
     pub neighbor_rebuilds: u64,
     /// pair evaluations per step (every pair of the half list is evaluated once)
     pub pair_evaluations_per_step: usize,
+    /// steps that ended with the next step's first Verlet half in the same pass
+    /// ([`grainwave_dem::System::advance`]; steps − 1 on the dense kernel without walls)
+    pub joined_steps: u64,
     /// translational kinetic energy before the first step [J]
     pub kinetic_energy_initial_j: f64,
     /// translational kinetic energy after the last step [J]
@@ -264,9 +267,8 @@ pub fn packing(path: &std::path::Path, opt: &PackingOptions) -> Result<PackingBe
     let e0 = sys.total_energy();
     let cpu0 = process_cpu_seconds();
     let start = std::time::Instant::now();
-    for _ in 0..opt.steps {
-        sys.step()?;
-    }
+    // only the end state is looked at (as LAMMPS's `thermo` at the last step)
+    sys.advance(opt.steps)?;
     let wall = start.elapsed().as_secs_f64();
     let cpu = cpu0.zip(process_cpu_seconds()).map(|(a, b)| b - a);
     let threads = rayon::current_num_threads();
@@ -292,6 +294,7 @@ pub fn packing(path: &std::path::Path, opt: &PackingOptions) -> Result<PackingBe
             .map(|c| n as f64 * opt.steps as f64 / (c / threads as f64)),
         neighbor_rebuilds: sys.neighbors().builds - builds0,
         pair_evaluations_per_step: sys.neighbors().pairs.len(),
+        joined_steps: sys.neighbors().dense().joined_passes(),
         kinetic_energy_initial_j: ke0,
         kinetic_energy_j: sys.kinetic_energy(),
         elastic_energy_j: sys.elastic_energy(),

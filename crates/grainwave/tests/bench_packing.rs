@@ -206,16 +206,19 @@ fn shared_packing_matches_lammps() {
             "the grains move far less than half the skin"
         );
         assert!(num(&v, "relative_energy_error") < 1e-6);
-        // memory: the release build peaks at about 380 (one thread) and 400 (two) bytes per
-        // particle (the target: 400); VmHWM also counts this test build's larger binary,
-        // so the guard leaves room for that and catches a real regression (an extra array per
-        // pair or particle); the engine's own arrays are counted exactly
+        // every step but the last joins its second Verlet half with the next first half
+        assert_eq!(num(&v, "joined_steps"), 499.0, "{threads} threads");
+        // memory: the release build peaks at about 350 bytes per particle (the target:
+        // 400); VmHWM also counts this test build's larger binary, so the guard leaves room
+        // for that and catches a real regression (an extra array per pair or particle); the
+        // engine's own arrays (268 bytes per particle: no stiffness per pair, it comes from
+        // the radii) are counted exactly
         if let Some(b) = v["peak_rss_bytes_per_particle"].as_f64() {
-            assert!(b <= 450.0, "{threads} threads: peak RSS {b} bytes per particle");
+            assert!(b <= 420.0, "{threads} threads: peak RSS {b} bytes per particle");
         }
         let engine = num(&v, "engine_bytes") / n as f64;
         assert!(
-            engine <= 370.0,
+            engine <= 300.0,
             "{threads} threads: the engine holds {engine} bytes per particle"
         );
     }

@@ -193,6 +193,23 @@ impl ContactLaws {
         self.damping
     }
 
+    /// E* [Pa] when every particle pair is a Hertz contact of two spheres with this one
+    /// effective modulus: then each pair's stiffness is [`hertz::stiffness`]`(E*, R*)` from
+    /// the radii alone (the neighbour list need not store it).
+    pub fn hertz_sphere_modulus(&self) -> Option<f64> {
+        if self.model != NormalModel::Hertz || !self.species.iter().all(|s| s.shape == Shape::Sphere) {
+            return None;
+        }
+        let first = self.species.first()?;
+        let e = first.material.effective_modulus(&first.material);
+        let same = self.species.iter().all(|a| {
+            self.species
+                .iter()
+                .all(|b| a.material.effective_modulus(&b.material).to_bits() == e.to_bits())
+        });
+        same.then_some(e)
+    }
+
     /// The kind every pair shares, if all do (the force loop then skips the per-pair dispatch).
     pub fn uniform_kind(&self) -> Option<PairKind> {
         self.uniform

@@ -29,7 +29,7 @@ pub fn chain_forces<const D: usize, L: LawKernel, const DAMP: bool, const RECORD
     let mut energy = 0.0;
     let mut dpow = 0.0;
     let mut max_ov: f64 = 0.0;
-    let (rsum, kk) = (&list.rsum[..m], &list.k[..m]);
+    let (rsum, kk) = (&list.rsum[..m], &list.stiffnesses()[..m]);
     let s = &mut s[..m];
     let x: [&[f64]; D] = std::array::from_fn(|c| &pos[c][..m + 1]);
     let v: [&[f64]; D] = std::array::from_fn(|c| &vel[c][..m + 1]);
@@ -115,7 +115,7 @@ pub fn chain_forces_1d<L: SimdLaw + LawKernel, const DAMP: bool, const RECORD: b
         rec.pair_force.resize(m, 0.0);
     }
     let (x, v, g) = (&x[..m + 1], &v[..m + 1], &mut g[..m]);
-    let (rsum, kk) = (&list.rsum[..m], &list.k[..m]);
+    let (rsum, kk) = (&list.rsum[..m], &list.stiffnesses()[..m]);
     let damp: &[f64] = if DAMP { &list.damp[..m] } else { &[] };
     let zero = f64x4::ZERO;
     let (mut e4, mut p4, mut mx4) = (zero, zero, f64x4::splat(f64::NEG_INFINITY));

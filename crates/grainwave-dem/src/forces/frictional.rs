@@ -253,7 +253,7 @@ pub fn pair_forces_frictional<const D: usize, L: LawKernel, const DAMP: bool, co
             let nn: [f64; D] = std::array::from_fn(|c| d[c] / r);
             let kind = if L::MIXED { list.kind[q] } else { 0 };
             let kind_t = if L::MIXED { kind } else { L::KIND };
-            let (fel, u) = law.elastic(kind, list.k[q], delta);
+            let (fel, u) = law.elastic(kind, list.stiffness(q, i, j, radius), delta);
             let (ri, rj) = (radius[i] - 0.5 * delta, radius[j] - 0.5 * delta);
             let (wi, wj) = (omega_of(rot, i), omega_of(rot, j));
             let w_sum = [

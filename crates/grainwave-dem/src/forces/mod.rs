@@ -103,7 +103,7 @@ pub fn pair_forces<const D: usize, L: LawKernel, const DAMP: bool, const RECORD:
             let delta = rs - r;
             let inv_r = 1.0 / r;
             let kind = if L::MIXED { list.kind[q] } else { 0 };
-            let (fel, u) = law.elastic(kind, list.k[q], delta);
+            let (fel, u) = law.elastic(kind, list.stiffness(q, i, j, &p.radius), delta);
             let mut f = fel;
             if DAMP {
                 // δ̇ = −(v_i − v_j)·n̂ with n̂ = d/r pointing from j to i

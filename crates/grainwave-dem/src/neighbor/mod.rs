@@ -16,8 +16,16 @@ pub struct PairList {
     pub start: Vec<u32>,
     /// the partner `j > i` of each pair, ascending within a particle's segment
     pub j: Vec<u32>,
-    /// stiffness coefficient per pair
-    pub k: Vec<f64>,
+    /// stiffness coefficient per pair (empty when they share one or follow from the radii)
+    k: Vec<f64>,
+    /// the stiffness coefficient of the first pair; `uniform`: every pair has it (the same
+    /// bits), and no per-pair stiffness is stored (2-D/3-D lists; 1-D lists always store it)
+    k_first: f64,
+    uniform: bool,
+    /// C = (4/3)E* [Pa] when every pair's stiffness is C√R* from the radii (Hertz spheres of
+    /// one effective modulus, [`crate::contact::ContactLaws::hertz_sphere_modulus`]): not
+    /// stored per pair either
+    k_hertz: Option<f64>,
     /// damping coefficient per pair (empty when the laws are undamped)
     pub damp: Vec<f64>,
     /// sum of radii per pair [m], stored only for 1-D lists and chains, whose kernels read
@@ -71,6 +79,9 @@ impl PairList {
         self.start.reserve(n + 1);
         self.j.clear();
         self.k.clear();
+        self.k_first = 0.0;
+        self.uniform = false;
+        self.k_hertz = None;
         self.damp.clear();
         self.rsum.clear();
         self.kind.clear();
@@ -83,7 +94,7 @@ impl PairList {
         if self.stored.rsum {
             self.rsum.push(rsum);
         }
-        self.k.push(c.k);
+        self.push_stiffness(c.k);
         if self.stored.damp {
             self.damp.push(c.damp);
         }
@@ -93,6 +104,83 @@ impl PairList {
         if self.stored.kt {
             self.kt.push(c.kt);
         }
+    }
+
+    /// Pairs of this build take their stiffness from the radii, C√R* with C = `c` =
+    /// (4/3)E* [Pa] (2-D/3-D lists only).
+    fn stiffness_from_radii(&mut self, c: Option<f64>) {
+        if !self.stored.rsum {
+            self.k_hertz = c;
+        }
+    }
+
+    /// Stores the stiffness of the pair just pushed: nothing while all pairs share one, or
+    /// when they follow from the radii.
+    fn push_stiffness(&mut self, k: f64) {
+        if self.j.len() == 1 {
+            self.k_first = k;
+            self.uniform = true;
+        } else if self.uniform && k.to_bits() != self.k_first.to_bits() {
+            self.uniform = false;
+            if self.k_hertz.is_none() && !self.stored.rsum {
+                // the first pair with another stiffness: store them all from now on
+                self.k.reserve(self.j.capacity());
+                self.k.resize(self.j.len() - 1, self.k_first);
+            }
+        }
+        if self.stored.rsum || (!self.uniform && self.k_hertz.is_none()) {
+            self.k.push(k);
+        }
+    }
+
+    /// Stores the stiffness per pair (for kernels that read it per pair).
+    fn store_each_stiffness(&mut self, radius: &[f64]) {
+        if self.k.len() == self.j.len() {
+            return;
+        }
+        let n = self.start.len().saturating_sub(1);
+        let mut k = Vec::with_capacity(self.j.len());
+        for i in 0..n {
+            for q in self.start[i] as usize..self.start[i + 1] as usize {
+                k.push(self.stiffness(q, i, self.j[q] as usize, radius));
+            }
+        }
+        self.k = k;
+        self.uniform = false;
+        self.k_hertz = None;
+    }
+
+    /// The stiffness coefficient of pair `q` between `i` and `j` (`radius`: the particles'
+    /// radii [m]), as [`crate::contact::PairCoeff::k`]: stored, shared, or C√R* with
+    /// R* = rᵢrⱼ/(rᵢ + rⱼ), the same number the contact law gives.
+    #[inline(always)]
+    pub fn stiffness(&self, q: usize, i: usize, j: usize, radius: &[f64]) -> f64 {
+        if self.uniform {
+            self.k_first
+        } else if let Some(c) = self.k_hertz {
+            let (ri, rj) = (radius[i], radius[j]);
+            c * (ri * rj / (ri + rj)).sqrt()
+        } else {
+            self.k[q]
+        }
+    }
+
+    /// The stiffness coefficient shared by every pair, when they share one (then
+    /// [`PairList::stiffnesses`] is empty).
+    pub fn uniform_stiffness(&self) -> Option<f64> {
+        self.uniform.then_some(self.k_first)
+    }
+
+    /// C = (4/3)E* [Pa] when every pair's stiffness is C√R* from the radii and they do not
+    /// share one (then [`PairList::stiffnesses`] is empty).
+    pub fn hertz_scale(&self) -> Option<f64> {
+        if self.uniform { None } else { self.k_hertz }
+    }
+
+    /// The stiffness coefficient per pair; empty when they share one
+    /// ([`PairList::uniform_stiffness`]) or follow from the radii ([`PairList::hertz_scale`]).
+    pub fn stiffnesses(&self) -> &[f64] {
+        &self.k
     }
 
     /// The sum of radii of pair `q`, between `i` and `j` (`radius`: the particles' radii):
@@ -170,6 +258,11 @@ pub struct NeighborList<const D: usize> {
 }
 
 impl<const D: usize> NeighborList<D> {
+    /// The dense kernel's buffers and chunking (its counters and sizes).
+    pub fn dense(&self) -> &crate::forces::dense::DenseWorkspace {
+        &self.dense
+    }
+
     /// An empty list with the given skin [m].
     /// Particle positions at the last build [m] (what the skin check measures from).
     pub(crate) fn reference_positions(&self) -> &[Vec<f64>; D] {
@@ -292,6 +385,10 @@ impl<const D: usize> NeighborList<D> {
                 ..Stored::for_laws(laws)
             },
         );
+        pairs.stiffness_from_radii(
+            laws.hertz_sphere_modulus()
+                .map(|e| crate::contact::hertz::stiffness(e, 1.0)),
+        );
         // In 1-D, beads sorted along the line can only ever touch their neighbours (bead i
         // touching i + 2 would need bead i + 1 squeezed through): the list is the chain itself.
         let sorted_line = D == 1 && !bx.periodic[0] && p.pos[0].windows(2).all(|w| w[0] <= w[1]);
@@ -381,6 +478,10 @@ impl<const D: usize> NeighborList<D> {
             && bx.periodic.iter().all(|p| !p)
             && pl.len() == n - 1
             && (0..n - 1).all(|i| pl.start[i] as usize == i && pl.j[i] as usize == i + 1);
+        if self.chain {
+            // the chain kernels read the stiffness per pair
+            self.pairs.store_each_stiffness(&p.radius);
+        }
         if self.chain && self.pairs.rsum.len() != self.pairs.len() {
             // a 2-D/3-D chain: its kernel reads the sums of radii per pair
             let pl = &mut self.pairs;

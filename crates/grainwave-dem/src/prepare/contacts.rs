@@ -85,7 +85,7 @@ pub fn contacts<const D: usize>(sys: &System<D>) -> Vec<Contact<D>> {
                 normal: std::array::from_fn(|c| d[c] / r),
                 branch: d,
                 overlap_m: delta,
-                normal_force_n: elastic_force(kind, list.k[q], delta),
+                normal_force_n: elastic_force(kind, list.stiffness(q, i, j, &p.radius), delta),
                 tangential_force_n: ft,
             });
         }

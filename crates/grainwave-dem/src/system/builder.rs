@@ -330,6 +330,7 @@ impl<const D: usize> SystemBuilder<D> {
             r_min,
             team: Default::default(),
             ke_groups: Vec::new(),
+            ahead: None,
         };
         sys.rebuild()?;
         sys.pair_map = None;

@@ -80,6 +80,9 @@ pub struct System<const D: usize> {
     team: crate::team::TeamSlot,
     /// partial sums of the kinetic energy per group of particles (scratch of the step)
     ke_groups: Vec<[f64; D]>,
+    /// max |v| per component of the next step's first half, when the last step did it
+    /// ([`System::advance`])
+    ahead: Option<[f64; D]>,
 }
 
 /// Smallest system whose step runs on several threads [particles].

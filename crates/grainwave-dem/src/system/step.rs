@@ -7,6 +7,33 @@ use crate::{DemError, Integrator, forces};
 impl<const D: usize> System<D> {
     /// Advances the system by one time step.
     pub fn step(&mut self) -> Result<(), DemError> {
+        self.step_then(false)
+    }
+
+    /// Advances the system by `steps` time steps: the same states as as many calls of
+    /// [`System::step`] (bitwise), for callers that look only at the end. Between steps
+    /// that the dense kernel computes without walls, rotation, fixed particles, numerical
+    /// damping or varying gravity, the second Verlet half of one step and the first half of
+    /// the next run as one pass over the particles (the forces go from the kernel's records
+    /// straight into both half kicks, and the particles' force arrays are written only by
+    /// the last step): about a fifth fewer bytes moved per step.
+    ///
+    /// # Errors
+    /// As [`System::step`], at the first step that fails. After a non-finite kinetic
+    /// energy the velocities may be half a step ahead of the positions' step.
+    pub fn advance(&mut self, steps: u64) -> Result<(), DemError> {
+        for s in 0..steps {
+            if let Err(e) = self.step_then(s + 1 < steps) {
+                self.ahead = None;
+                return Err(e);
+            }
+        }
+        Ok(())
+    }
+
+    /// One step; with `more`, another step follows with nothing in between, so this one may
+    /// end with the next one's first half ([`System::advance`]).
+    fn step_then(&mut self, more: bool) -> Result<(), DemError> {
         let dt = self.dt;
         let h = 0.5 * dt;
         let g0 = self.gravity.at(self.time);
@@ -25,7 +52,10 @@ impl<const D: usize> System<D> {
         let team = self.team();
         {
             // the dense kernel's position records written in the same pass, when it is ready
-            let fused = if vv && self.dense_selected() {
+            let fused = if let Some(v) = self.ahead.take() {
+                // done by the previous step's last pass
+                Some(v)
+            } else if vv && self.dense_selected() {
                 let build = self.neighbors.builds;
                 let ws = &mut self.neighbors.dense;
                 forces::dense::kick_drift_pack(&team, &mut self.particles, ws, build, h, dt, g0)
@@ -93,6 +123,14 @@ impl<const D: usize> System<D> {
         let g1 = self.gravity.at(self.time);
         let numerical = self.apply_numerical_damping(&g1);
         let mut ke = 0.0;
+        // the next step's first half in the same pass: only where that step would run the
+        // fused first half with these forces and this gravity, and this one is stable so far
+        let ahead = more
+            && defer
+            && self.particles.rot.is_none()
+            && self.fixed.is_empty()
+            && !self.gravity.is_varying()
+            && self.check_stability().is_ok();
         {
             let hv = if vv { h } else { 0.0 };
             let (p, ws, groups) = (
@@ -100,7 +138,14 @@ impl<const D: usize> System<D> {
                 &mut self.neighbors.dense,
                 &mut self.ke_groups,
             );
-            let fused = forces::dense::unpack_kick_energy(&team, p, ws, hv, g1, groups);
+            let fused = if ahead {
+                forces::dense::unpack_kick_energy_drift(&team, p, ws, h, dt, g1, groups).map(|(e, v)| {
+                    self.ahead = Some(v);
+                    e
+                })
+            } else {
+                forces::dense::unpack_kick_energy(&team, p, ws, hv, g1, groups)
+            };
             let per_axis = fused.unwrap_or_else(|| {
                 kernels::kick_energy_blocks(
                     &team,

@@ -81,7 +81,7 @@ impl<const D: usize> System<D> {
                 let kind = uniform.unwrap_or_else(|| list.kind[q]);
                 see(
                     kind,
-                    list.k[q],
+                    list.stiffness(q, i, j, &p.radius),
                     m,
                     list.radius_sum(q, i, j, &p.radius) - r2.sqrt(),
                 );

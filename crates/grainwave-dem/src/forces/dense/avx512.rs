@@ -62,26 +62,24 @@ struct Acc {
     il: [__m512d; 3],
 }
 
-/// The block of pairs `q..q + 8` (lanes outside `valid` masked: slot `a`, zero force).
+/// A block's pair forces as records `[Fx, Fy, Fz, 0]`, with the partners of each lane and
+/// the largest `j`.
+struct Block {
+    per: [__m256d; 8],
+    jdx: [u32; 8],
+    idx: [u32; 8],
+    top: usize,
+}
+
+/// The forces of the block of pairs `q..q + 8` (lanes outside `valid` masked: slot `a`,
+/// zero force); the block's energy and overlaps go into `acc`.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
-unsafe fn block<L: SimdLaw>(
-    ctx: &Ctx<'_>,
-    q: usize,
-    valid: __mmask8,
-    acc: &mut Acc,
-    a: usize,
-    end: usize,
-    force: *mut Rec4,
-    remote_j: &mut Vec<u32>,
-    remote_f: &mut Vec<Rec4>,
-) {
+unsafe fn forces<L: SimdLaw>(ctx: &Ctx<'_>, q: usize, valid: __mmask8, acc: &mut Acc, a: usize) -> Block {
     unsafe {
         let pos = ctx.pos.as_ptr();
         let fill = _mm256_set1_epi32(a as i32);
         let jv = _mm256_mask_loadu_epi32(fill, valid, ctx.list.j.as_ptr().add(q) as *const i32);
         let iv = _mm256_mask_loadu_epi32(fill, valid, ctx.pair_i.as_ptr().add(q) as *const i32);
-        let k = _mm512_maskz_loadu_pd(valid, ctx.list.k.as_ptr().add(q));
         let mut jdx = [0u32; 8];
         let mut idx = [0u32; 8];
         _mm256_storeu_si256(jdx.as_mut_ptr() as *mut __m256i, jv);
@@ -97,6 +95,16 @@ unsafe fn block<L: SimdLaw>(
         );
         let rs = _mm512_add_pd(ri, rj);
         let rs2 = _mm512_mul_pd(rs, rs);
+        let k = match (ctx.list.uniform_stiffness(), ctx.list.hertz_scale()) {
+            (Some(k), _) => _mm512_set1_pd(k),
+            // C√R* = C·p/√(p·rₛ), p = rᵢrⱼ (refined estimate: within a few ulp of the law's)
+            (None, Some(c)) => {
+                let p = _mm512_mul_pd(ri, rj);
+                let y = super::super::simd::rsqrt8(_mm512_mul_pd(p, rs));
+                _mm512_mul_pd(_mm512_set1_pd(c), _mm512_mul_pd(p, y))
+            }
+            (None, None) => _mm512_maskz_loadu_pd(valid, ctx.list.stiffnesses().as_ptr().add(q)),
+        };
         let touch = _mm512_mask_cmp_pd_mask::<_CMP_LT_OQ>(valid, r2, rs2);
         // lanes without contact: r² = rs², δ = 0, zero force
         let r2 = _mm512_mask_blend_pd(touch, rs2, r2);
@@ -133,10 +141,28 @@ unsafe fn block<L: SimdLaw>(
             _mm512_extractf64x4_pd::<1>(r46),
             _mm512_extractf64x4_pd::<1>(r57),
         ];
-        // relative to the chunk's first slot; i is always in the chunk
-        let f0 = force.wrapping_sub(a);
         let top = _mm256_reduce_max_epu32(jv) as usize;
-        if top < end {
+        Block { per, jdx, idx, top }
+    }
+}
+
+/// Adds the block's forces to its partners in pair order: `i` (always in the chunk) in
+/// [`Acc`], `j` in its record, or in the remote buffer when `j` is at `end` or beyond.
+#[inline(always)]
+unsafe fn scatter(
+    blk: &Block,
+    acc: &mut Acc,
+    a: usize,
+    end: usize,
+    force: *mut Rec4,
+    remote_j: &mut Vec<u32>,
+    remote_f: &mut Vec<Rec4>,
+) {
+    unsafe {
+        let Block { per, jdx, idx, top } = blk;
+        // relative to the chunk's first slot
+        let f0 = force.wrapping_sub(a);
+        if *top < end {
             for t in 0..8 {
                 sum_i(acc, idx[t] as usize, per[t], f0);
                 let dj = f0.wrapping_add(jdx[t] as usize);
@@ -208,7 +234,11 @@ pub(super) unsafe fn chunk<L: SimdLaw>(
 ) -> (f64, f64) {
     unsafe {
         let start = &ctx.list.start;
-        let len = ctx.list.j.len().min(ctx.list.k.len()).min(ctx.pair_i.len());
+        let len = ctx.list.j.len().min(ctx.pair_i.len());
+        let len = match (ctx.list.uniform_stiffness(), ctx.list.hertz_scale()) {
+            (None, None) => len.min(ctx.list.stiffnesses().len()),
+            _ => len,
+        };
         // ranges: the plan checked every j < n and i(q) of the pairs of slots a..b in a..b
         assert!(force.len() == b - a && b < start.len() && b <= ctx.pos.len() && ctx.checked);
         let (q0, q1) = (start[a] as usize, start[b] as usize);
@@ -223,13 +253,24 @@ pub(super) unsafe fn chunk<L: SimdLaw>(
         };
         let fp = force.as_mut_ptr();
         let mut q = q0;
-        while q + 8 <= q1 {
-            block::<L>(ctx, q, 0xff, &mut acc, a, b, fp, remote_j, remote_f);
-            q += 8;
+        // two blocks' forces before their updates: two independent chains of arithmetic in
+        // flight, and a mispredicted "same i" branch of the updates does not discard them
+        while q + 16 <= q1 {
+            let x = forces::<L>(ctx, q, 0xff, &mut acc, a);
+            let y = forces::<L>(ctx, q + 8, 0xff, &mut acc, a);
+            scatter(&x, &mut acc, a, b, fp, remote_j, remote_f);
+            scatter(&y, &mut acc, a, b, fp, remote_j, remote_f);
+            q += 16;
         }
-        if q < q1 {
-            let valid = ((1u32 << (q1 - q)) - 1) as __mmask8;
-            block::<L>(ctx, q, valid, &mut acc, a, b, fp, remote_j, remote_f);
+        while q < q1 {
+            let valid = if q + 8 <= q1 {
+                0xff
+            } else {
+                ((1u32 << (q1 - q)) - 1) as __mmask8
+            };
+            let x = forces::<L>(ctx, q, valid, &mut acc, a);
+            scatter(&x, &mut acc, a, b, fp, remote_j, remote_f);
+            q += 8;
         }
         flush_i(&acc, fp.wrapping_sub(a));
         let mut e = [0.0; 8];

@@ -2,7 +2,7 @@
 //! position records as it moves each block, the second takes the forces straight from the
 //! force records (after the cross-chunk forces), so neither reads the particles' arrays
 //! again in a pass of its own.
-use super::{DenseWorkspace, transpose};
+use super::{DenseWorkspace, Rec4, transpose};
 use crate::Particles;
 use crate::integrator::kernels;
 use crate::team::{Disjoint, Team};
@@ -85,6 +85,139 @@ pub fn unpack_kick_energy<const D: usize>(
     Some(kernels::sum_groups(groups))
 }
 
+/// [`unpack_kick_energy`] fused with the first half of the next step: per group of
+/// [`kernels::GROUP`] slots, the forces from the records (not written to `p.force`, which
+/// keeps the forces of an older evaluation), the second Verlet half and its Σ m v², then
+/// [`kernels::kick_drift`] with the same forces and `g` (the next step's first half when
+/// gravity is constant) and the group's position records, as [`kick_drift_pack`] writes
+/// them. The same numbers as `unpack_kick_energy` followed by the next step's
+/// `kick_drift_pack`, without writing and reading the forces and velocities in between.
+/// Returns (Σ m v² at the full step, max |v| after the next half kick) per component, or
+/// `None` (nothing done) when no forces are pending.
+#[allow(clippy::too_many_arguments)]
+pub fn unpack_kick_energy_drift<const D: usize>(
+    team: &Team,
+    p: &mut Particles<D>,
+    ws: &mut DenseWorkspace,
+    h: f64,
+    dt: f64,
+    g: [f64; D],
+    groups: &mut Vec<[f64; D]>,
+) -> Option<([f64; D], [f64; D])> {
+    if !ws.pending {
+        return None;
+    }
+    ws.pending = false;
+    let n = p.len();
+    let chunks = ws.chunks.len().saturating_sub(1);
+    groups.resize(n.div_ceil(kernels::GROUP), [0.0; D]);
+    let mut vmax = std::mem::take(&mut ws.chunk_vmax);
+    vmax.clear();
+    vmax.resize(chunks, [0.0; 3]);
+    let mut recs = std::mem::take(&mut ws.pos);
+    {
+        let kick = Kick {
+            v: p.vel.each_mut().map(|v| Disjoint::new(&mut v[..n])),
+            inv_m: &p.inv_mass[..n],
+            m: &p.mass[..n],
+            h,
+            g,
+            groups: Disjoint::new(groups),
+        };
+        let drift = Drift {
+            x: p.pos.each_mut().map(|x| Disjoint::new(&mut x[..n])),
+            radius: &p.radius[..n],
+            dt,
+            records: Disjoint::new(&mut recs[..n]),
+            vmax: Disjoint::new(&mut vmax),
+        };
+        apply_and_unpack_drift(team, ws, kick, drift);
+    }
+    ws.pos = recs;
+    ws.packed = ws.planned.map(|(build, _)| build);
+    ws.joined += 1;
+    let out = std::array::from_fn(|c| vmax.iter().fold(0.0, |m: f64, r| m.max(r[c])));
+    ws.chunk_vmax = vmax;
+    Some((kernels::sum_groups(groups), out))
+}
+
+/// The next step's first half in [`unpack_kick_energy_drift`].
+struct Drift<'a, const D: usize> {
+    x: [Disjoint<f64>; D],
+    radius: &'a [f64],
+    dt: f64,
+    records: Disjoint<Rec4>,
+    /// max |v| per component, per chunk
+    vmax: Disjoint<[f64; 3]>,
+}
+
+/// Each chunk on the team: the remote forces on its slots (as [`apply_and_unpack`]), then
+/// per group of slots: forces from the records (zeroing them), `kick`, `drift`.
+fn apply_and_unpack_drift<const D: usize>(
+    team: &Team,
+    ws: &mut DenseWorkspace,
+    k: Kick<'_, D>,
+    d: Drift<'_, D>,
+) {
+    let bounds = &ws.chunks;
+    let (route, route_start, out) = (&ws.route, &ws.route_start, &ws.out);
+    for o in out {
+        assert_eq!(o.remote_j.len(), o.remote, "remote partners differ from the plan");
+    }
+    let recs = Disjoint::new(&mut ws.force);
+    team.for_each(out.len(), |ch| {
+        let (a, b) = (bounds[ch], bounds[ch + 1]);
+        let gr = kernels::GROUP;
+        debug_assert!(a % gr == 0);
+        // SAFETY: chunk ch writes only its own slots, groups (chunks start at group
+        // boundaries) and maximum
+        let rec = unsafe { recs.range(a, b) };
+        apply_remote(rec, a, &route[route_start[ch]..route_start[ch + 1]], out);
+        let mut v: [&mut [f64]; D] = std::array::from_fn(|c| unsafe { k.v[c].range(a, b) });
+        let x: [&mut [f64]; D] = std::array::from_fn(|c| unsafe { d.x[c].range(a, b) });
+        let sums = unsafe { k.groups.range(a / gr, b.div_ceil(gr)) };
+        let pos = unsafe { d.records.range(a, b) };
+        let mut f = [[0.0; kernels::GROUP]; D];
+        let mut vmax = [0.0; 3];
+        for (q, s) in (0..b - a).step_by(gr).enumerate() {
+            let e = (s + gr).min(b - a);
+            let (inv_m, m) = (&k.inv_m[a + s..a + e], &k.m[a + s..a + e]);
+            transpose::from_records(&mut rec[s..e], f.each_mut().map(|c| &mut c[..e - s]));
+            let fs = f.each_ref().map(|c| &c[..e - s]);
+            let vs = v.each_mut().map(|c| &mut c[s..e]);
+            kernels::kick_energy_groups(vs, fs, inv_m, m, k.h, k.g, &mut sums[q..q + 1]);
+            for c in 0..D {
+                let vm =
+                    kernels::kick_drift(&mut x[c][s..e], &mut v[c][s..e], fs[c], inv_m, k.h, d.dt, k.g[c]);
+                vmax[c] = f64::max(vmax[c], vm);
+            }
+            transpose::to_records(
+                x.each_ref().map(|c| &c[s..e]),
+                &d.radius[a + s..a + e],
+                &mut pos[s..e],
+            );
+        }
+        unsafe { d.vmax.range(ch, ch + 1)[0] = vmax };
+    });
+    for o in &mut ws.out {
+        o.remote_j.clear();
+        o.remote_f.clear();
+    }
+}
+
+/// The remote forces of `route` (by the plan, in the order of a serial pass over the
+/// chunks) subtracted from the records `rec` of the slots from `a` on.
+fn apply_remote(rec: &mut [Rec4], a: usize, route: &[(u32, u32)], out: &[super::ChunkOut]) {
+    for &(s, e) in route {
+        let src = &out[s as usize];
+        let (j, f) = (src.remote_j[e as usize] as usize, &src.remote_f[e as usize]);
+        let t = &mut rec[j - a].0;
+        for c in 0..3 {
+            t[c] -= f.0[c];
+        }
+    }
+}
+
 /// What [`apply_and_unpack`] does after unpacking a chunk: the second Verlet half.
 pub(super) struct Kick<'a, const D: usize> {
     v: [Disjoint<f64>; D],
@@ -117,14 +250,7 @@ pub(super) fn apply_and_unpack<const D: usize>(
         // SAFETY: chunk d writes only its own slots (and groups: chunks start at group
         // boundaries)
         let rec = unsafe { recs.range(a, b) };
-        for &(s, e) in &route[route_start[d]..route_start[d + 1]] {
-            let src = &out[s as usize];
-            let (j, f) = (src.remote_j[e as usize] as usize, &src.remote_f[e as usize]);
-            let t = &mut rec[j - a].0;
-            for c in 0..3 {
-                t[c] -= f.0[c];
-            }
-        }
+        apply_remote(rec, a, &route[route_start[d]..route_start[d + 1]], out);
         let dst: [&mut [f64]; D] = std::array::from_fn(|c| unsafe { arrays[c].range(a, b) });
         transpose::from_records(rec, dst);
         if let Some(k) = &kick {

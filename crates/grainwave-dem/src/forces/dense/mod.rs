@@ -91,6 +91,10 @@ pub struct DenseWorkspace {
     defer: bool,
     /// the records hold forces not yet unpacked
     pending: bool,
+    /// per chunk: max |v| per component of [`unpack_kick_energy_drift`]
+    chunk_vmax: Vec<[f64; 3]>,
+    /// passes of [`unpack_kick_energy_drift`] so far
+    joined: u64,
 }
 
 impl DenseWorkspace {
@@ -104,6 +108,12 @@ impl DenseWorkspace {
     /// promises to call it before anything reads or adds forces).
     pub fn defer_unpack(&mut self, on: bool) {
         self.defer = on;
+    }
+
+    /// How many steps so far ended with the next step's first half in the same pass
+    /// ([`unpack_kick_energy_drift`]).
+    pub fn joined_passes(&self) -> u64 {
+        self.joined
     }
 
     /// Number of chunks of the current plan (1 on one thread).
@@ -401,4 +411,4 @@ mod avx2;
 mod avx512;
 mod fused;
 mod transpose;
-pub use fused::{kick_drift_pack, unpack_kick_energy};
+pub use fused::{kick_drift_pack, unpack_kick_energy, unpack_kick_energy_drift};
