@@ -74,7 +74,13 @@ struct Block {
 /// The forces of the block of pairs `q..q + 8` (lanes outside `valid` masked: slot `a`,
 /// zero force); the block's energy and overlaps go into `acc`.
 #[inline(always)]
-unsafe fn forces<L: SimdLaw>(ctx: &Ctx<'_>, q: usize, valid: __mmask8, acc: &mut Acc, a: usize) -> Block {
+unsafe fn forces<L: SimdLaw, const WRAP: bool>(
+    ctx: &Ctx<'_>,
+    q: usize,
+    valid: __mmask8,
+    acc: &mut Acc,
+    a: usize,
+) -> Block {
     unsafe {
         let pos = ctx.pos.as_ptr();
         let fill = _mm256_set1_epi32(a as i32);
@@ -86,9 +92,12 @@ unsafe fn forces<L: SimdLaw>(ctx: &Ctx<'_>, q: usize, valid: __mmask8, acc: &mut
         _mm256_storeu_si256(idx.as_mut_ptr() as *mut __m256i, iv);
         let [xj, yj, zj, rj] = gather(pos, &jdx);
         let [xi, yi, zi, ri] = gather(pos, &idx);
-        let dx = min_image(_mm512_sub_pd(xi, xj), acc.l[0], acc.il[0]);
-        let dy = min_image(_mm512_sub_pd(yi, yj), acc.l[1], acc.il[1]);
-        let dz = min_image(_mm512_sub_pd(zi, zj), acc.l[2], acc.il[2]);
+        let (mut dx, mut dy, mut dz) = (_mm512_sub_pd(xi, xj), _mm512_sub_pd(yi, yj), _mm512_sub_pd(zi, zj));
+        if WRAP {
+            dx = min_image(dx, acc.l[0], acc.il[0]);
+            dy = min_image(dy, acc.l[1], acc.il[1]);
+            dz = min_image(dz, acc.l[2], acc.il[2]);
+        }
         let r2 = _mm512_add_pd(
             _mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)),
             _mm512_mul_pd(dz, dz),
@@ -255,9 +264,23 @@ pub(super) unsafe fn chunk<L: SimdLaw>(
         let mut q = q0;
         // two blocks' forces before their updates: two independent chains of arithmetic in
         // flight, and a mispredicted "same i" branch of the updates does not discard them
+        let (pair_i, wb) = (ctx.pair_i, ctx.wrap_before);
+        assert!(wb.len() == ctx.pos.len() + 1);
         while q + 16 <= q1 {
-            let x = forces::<L>(ctx, q, 0xff, &mut acc, a);
-            let y = forces::<L>(ctx, q + 8, 0xff, &mut acc, a);
+            // the minimum image only where a particle of the 16 pairs has a pair across a
+            // periodic boundary (elsewhere it is d itself, exactly)
+            let (lo, hi) = (pair_i[q] as usize, pair_i[q + 15] as usize);
+            let (x, y) = if wb[hi + 1] != wb[lo] {
+                (
+                    forces::<L, true>(ctx, q, 0xff, &mut acc, a),
+                    forces::<L, true>(ctx, q + 8, 0xff, &mut acc, a),
+                )
+            } else {
+                (
+                    forces::<L, false>(ctx, q, 0xff, &mut acc, a),
+                    forces::<L, false>(ctx, q + 8, 0xff, &mut acc, a),
+                )
+            };
             scatter(&x, &mut acc, a, b, fp, remote_j, remote_f);
             scatter(&y, &mut acc, a, b, fp, remote_j, remote_f);
             q += 16;
@@ -268,7 +291,7 @@ pub(super) unsafe fn chunk<L: SimdLaw>(
             } else {
                 ((1u32 << (q1 - q)) - 1) as __mmask8
             };
-            let x = forces::<L>(ctx, q, valid, &mut acc, a);
+            let x = forces::<L, true>(ctx, q, valid, &mut acc, a);
             scatter(&x, &mut acc, a, b, fp, remote_j, remote_f);
             q += 8;
         }

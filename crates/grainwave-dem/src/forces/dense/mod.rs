@@ -75,6 +75,10 @@ pub struct DenseWorkspace {
     wrap: Vec<bool>,
     /// per pair: its particle `i` (the AVX-512 kernel's flat blocks; empty otherwise)
     pair_i: Vec<u32>,
+    /// per slot `i`: how many slots before it have a pair across a periodic boundary
+    /// (length n + 1; AVX-512 only): a run of pairs whose particles have none skips the
+    /// minimum image
+    wrap_before: Vec<u32>,
     /// remote forces by destination chunk: `(source chunk, entry of its remote buffer)`,
     /// sources ascending and entries in pair order; chunk `d`'s are
     /// `route[route_start[d]..route_start[d + 1]]`
@@ -130,7 +134,7 @@ impl DenseWorkspace {
     pub fn bytes(&self) -> usize {
         (self.pos.capacity() + self.force.capacity()) * 32
             + self.wrap.capacity()
-            + self.pair_i.capacity() * 4
+            + (self.pair_i.capacity() + self.wrap_before.capacity()) * 4
             + self.route.capacity() * 8
             + self
                 .out
@@ -174,7 +178,15 @@ impl DenseWorkspace {
         }
         self.checked = list.j.iter().all(|&j| (j as usize) < n) && list.start.len() == n + 1;
         self.pair_i.clear();
+        self.wrap_before.clear();
         if avx512() {
+            self.wrap_before.reserve_exact(n + 1);
+            let mut count = 0u32;
+            for &w in &self.wrap {
+                self.wrap_before.push(count);
+                count += w as u32;
+            }
+            self.wrap_before.push(count);
             self.pair_i.reserve_exact(list.len());
             for i in 0..n {
                 let m = (list.start[i + 1] - list.start[i]) as usize;
@@ -182,6 +194,7 @@ impl DenseWorkspace {
             }
         } else {
             self.pair_i.shrink_to_fit();
+            self.wrap_before.shrink_to_fit();
         }
         self.pos.resize(n, Rec4::default());
         self.force.clear();
@@ -300,6 +313,7 @@ pub fn pair_forces_dense<const D: usize, L: LawKernel + SimdLaw>(
         il: il3,
         wrap: &ws.wrap,
         pair_i: &ws.pair_i,
+        wrap_before: &ws.wrap_before,
         checked: ws.checked,
         avx512: avx512(),
     };
@@ -367,6 +381,8 @@ struct Ctx<'a> {
     wrap: &'a [bool],
     /// per pair: its particle `i` (AVX-512 only)
     pair_i: &'a [u32],
+    /// per slot: slots before it with a pair across a periodic boundary (AVX-512 only)
+    wrap_before: &'a [u32],
     /// every `j` of the list is below `pos.len()` (checked by the plan)
     checked: bool,
     /// run the AVX-512 build of the kernel
