@@ -27,6 +27,19 @@ pub trait SimdLaw {
     unsafe fn elastic8_fast(k: __m512d, delta: __m512d) -> (__m512d, __m512d) {
         unsafe { Self::elastic8(k, delta) }
     }
+    /// [`SimdLaw::elastic8_fast`] with the stiffness C√R* from the radii: `p` = rᵢrⱼ [m²],
+    /// `rs` = rᵢ + rⱼ [m], so R* = p/rₛ and √R* = p/√(p·rₛ). `delta` ≥ 0.
+    ///
+    /// # Safety
+    /// Only on a CPU with AVX-512F.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    unsafe fn elastic8_radii(c: __m512d, p: __m512d, rs: __m512d, delta: __m512d) -> (__m512d, __m512d) {
+        unsafe {
+            let k = _mm512_mul_pd(c, _mm512_mul_pd(p, rsqrt8(_mm512_mul_pd(p, rs))));
+            Self::elastic8_fast(k, delta)
+        }
+    }
 }
 
 /// 1/√x on eight lanes: the 14-bit hardware estimate refined by two Newton steps
@@ -75,6 +88,28 @@ impl SimdLaw for HertzKernel {
             let zero = _mm512_cmp_pd_mask::<_CMP_LE_OQ>(delta, _mm512_setzero_pd());
             let y = rsqrt8(_mm512_mask_blend_pd(zero, delta, _mm512_set1_pd(1.0)));
             let f = _mm512_mul_pd(_mm512_mul_pd(k, delta), _mm512_mul_pd(delta, y));
+            (f, _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(0.4), f), delta))
+        }
+    }
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    unsafe fn elastic8_radii(c: __m512d, p: __m512d, rs: __m512d, delta: __m512d) -> (__m512d, __m512d) {
+        unsafe { Self::radii8(c, p, rs, delta) }
+    }
+}
+
+impl HertzKernel {
+    /// F = C√R*·δ^{3/2} = C·δ·√(R*δ) with √(R*δ) = pδ/√(p·rₛ·δ): one refined estimate for
+    /// the stiffness and √δ together (lanes with δ = 0 take the estimate of 1 times 0).
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    unsafe fn radii8(c: __m512d, p: __m512d, rs: __m512d, delta: __m512d) -> (__m512d, __m512d) {
+        unsafe {
+            let zero = _mm512_cmp_pd_mask::<_CMP_LE_OQ>(delta, _mm512_setzero_pd());
+            let pd = _mm512_mul_pd(p, delta);
+            let x = _mm512_mask_blend_pd(zero, _mm512_mul_pd(pd, rs), _mm512_set1_pd(1.0));
+            let root = _mm512_mul_pd(pd, rsqrt8(x));
+            let f = _mm512_mul_pd(_mm512_mul_pd(c, delta), root);
             (f, _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(0.4), f), delta))
         }
     }

@@ -92,7 +92,11 @@ unsafe fn forces<L: SimdLaw, const WRAP: bool>(
         _mm256_storeu_si256(idx.as_mut_ptr() as *mut __m256i, iv);
         let [xj, yj, zj, rj] = gather(pos, &jdx);
         let [xi, yi, zi, ri] = gather(pos, &idx);
-        let (mut dx, mut dy, mut dz) = (_mm512_sub_pd(xi, xj), _mm512_sub_pd(yi, yj), _mm512_sub_pd(zi, zj));
+        let (mut dx, mut dy, mut dz) = (
+            _mm512_sub_pd(xi, xj),
+            _mm512_sub_pd(yi, yj),
+            _mm512_sub_pd(zi, zj),
+        );
         if WRAP {
             dx = min_image(dx, acc.l[0], acc.il[0]);
             dy = min_image(dy, acc.l[1], acc.il[1]);
@@ -104,15 +108,15 @@ unsafe fn forces<L: SimdLaw, const WRAP: bool>(
         );
         let rs = _mm512_add_pd(ri, rj);
         let rs2 = _mm512_mul_pd(rs, rs);
+        // the stiffness shared, stored per pair, or C√R* from the radii (refined estimates:
+        // within a few ulp of the law's)
         let k = match (ctx.list.uniform_stiffness(), ctx.list.hertz_scale()) {
-            (Some(k), _) => _mm512_set1_pd(k),
-            // C√R* = C·p/√(p·rₛ), p = rᵢrⱼ (refined estimate: within a few ulp of the law's)
-            (None, Some(c)) => {
-                let p = _mm512_mul_pd(ri, rj);
-                let y = super::super::simd::rsqrt8(_mm512_mul_pd(p, rs));
-                _mm512_mul_pd(_mm512_set1_pd(c), _mm512_mul_pd(p, y))
-            }
-            (None, None) => _mm512_maskz_loadu_pd(valid, ctx.list.stiffnesses().as_ptr().add(q)),
+            (Some(k), _) => Some(_mm512_set1_pd(k)),
+            (None, Some(_)) => None,
+            (None, None) => Some(_mm512_maskz_loadu_pd(
+                valid,
+                ctx.list.stiffnesses().as_ptr().add(q),
+            )),
         };
         let touch = _mm512_mask_cmp_pd_mask::<_CMP_LT_OQ>(valid, r2, rs2);
         // lanes without contact: r² = rs², δ = 0, zero force
@@ -121,7 +125,13 @@ unsafe fn forces<L: SimdLaw, const WRAP: bool>(
         let inv_r = super::super::simd::rsqrt8(r2);
         let r = _mm512_mul_pd(r2, inv_r);
         let delta = _mm512_max_pd(_mm512_maskz_sub_pd(touch, rs, r), _mm512_setzero_pd());
-        let (f, u) = L::elastic8_fast(k, delta);
+        let (f, u) = match k {
+            Some(k) => L::elastic8_fast(k, delta),
+            None => {
+                let c = _mm512_set1_pd(ctx.list.hertz_scale().unwrap_or(0.0));
+                L::elastic8_radii(c, _mm512_mul_pd(ri, rj), rs, delta)
+            }
+        };
         acc.energy = _mm512_add_pd(acc.energy, u);
         acc.max_ov = _mm512_max_pd(acc.max_ov, delta);
         let s = _mm512_mul_pd(f, inv_r);
