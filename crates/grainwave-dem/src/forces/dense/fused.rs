@@ -211,8 +211,9 @@ fn apply_remote(rec: &mut [Rec4], a: usize, route: &[(u32, u32)], out: &[super::
     for &(s, e) in route {
         let src = &out[s as usize];
         let (j, f) = (src.remote_j[e as usize] as usize, &src.remote_f[e as usize]);
+        // all four lanes (one vector subtraction; the fourth is 0 − 0)
         let t = &mut rec[j - a].0;
-        for c in 0..3 {
+        for c in 0..4 {
             t[c] -= f.0[c];
         }
     }
