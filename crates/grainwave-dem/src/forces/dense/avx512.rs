@@ -188,19 +188,30 @@ unsafe fn scatter(
                 _mm256_store_pd(dj as *mut f64, _mm256_sub_pd(ld(dj), per[t]));
             }
         } else {
+            // without a branch per lane: a lane whose j is beyond the chunk updates a scratch
+            // record instead, and every lane is written at the end of the remote buffers,
+            // kept (the length advanced) only when remote
+            remote_j.reserve(8);
+            remote_f.reserve(8);
+            let mut scratch = Rec4::default();
+            let sp: *mut Rec4 = &mut scratch;
+            let (rj, rf) = (remote_j.as_mut_ptr(), remote_f.as_mut_ptr());
+            let mut n = remote_j.len();
+            debug_assert_eq!(n, remote_f.len());
             for t in 0..8 {
                 sum_i(acc, idx[t] as usize, per[t], f0);
                 let j = jdx[t] as usize;
-                if j < end {
-                    let dj = f0.wrapping_add(j);
-                    _mm256_store_pd(dj as *mut f64, _mm256_sub_pd(ld(dj), per[t]));
-                } else {
-                    let mut rec = Rec4::default();
-                    _mm256_store_pd(rec.0.as_mut_ptr(), per[t]);
-                    remote_j.push(j as u32);
-                    remote_f.push(rec);
-                }
+                let far = j >= end;
+                let dj = if far { sp } else { f0.wrapping_add(j) };
+                _mm256_store_pd(dj as *mut f64, _mm256_sub_pd(ld(dj), per[t]));
+                // SAFETY: n < len + 8 ≤ capacity (reserved above)
+                *rj.add(n) = j as u32;
+                _mm256_store_pd(rf.add(n) as *mut f64, per[t]);
+                n += far as usize;
             }
+            // SAFETY: entries up to n are written
+            remote_j.set_len(n);
+            remote_f.set_len(n);
         }
     }
 }

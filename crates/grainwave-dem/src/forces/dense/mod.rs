@@ -252,8 +252,9 @@ impl DenseWorkspace {
                 }
             }
             o.remote = remote;
-            o.remote_j = Vec::with_capacity(remote);
-            o.remote_f = Vec::with_capacity(remote);
+            // room for the AVX-512 kernel's eight-lane writes past the last entry
+            o.remote_j = Vec::with_capacity(remote + 8);
+            o.remote_f = Vec::with_capacity(remote + 8);
         }
         for d in 0..c {
             self.route_start[d + 1] += self.route_start[d];
