@@ -4,11 +4,13 @@
 //! over the chunk's half list in flat blocks of eight consecutive pairs (which may belong to
 //! several particles `i`), gathers both records of each pair, subtracts each pair's force
 //! from `j` in pair order and sums it on `i` in a register until the pairs move on to the
-//! next particle. Every block has the same shape (all eight lanes used, the minimum image
-//! applied to every lane: it is exactly `d` itself when `|d| < L/2`), the only
-//! data-dependent branch being "same `i` as the previous pair"; only the chunk's last block
-//! has masked lanes (they use slot `a` for both partners and carry a zero force). The per-pair `i` comes from
-//! [`super::DenseWorkspace`].
+//! next particle. Every block has the same shape (all eight lanes used; the minimum image
+//! applied to every lane of a run of 16 pairs in which some particle has a pair across a
+//! periodic boundary, and to none elsewhere, where it is exactly `d` itself), the
+//! data-dependent branches being "same `i` as the previous pair" and "a partner beyond the
+//! chunk"; only the chunk's last block has masked lanes (they use slot `a` for both partners
+//! and carry a zero force). Two blocks' forces are computed before their partners are
+//! updated. The per-pair `i` comes from [`super::DenseWorkspace`].
 use super::{Ctx, Rec4, SimdLaw};
 use std::arch::x86_64::*;
 
