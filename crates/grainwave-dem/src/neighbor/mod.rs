@@ -38,6 +38,17 @@ pub struct PairList {
     stored: Stored,
 }
 
+/// Where a pair list's stiffness coefficients come from ([`PairList::stiffness_source`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StiffnessSource<'a> {
+    /// every pair has this one
+    Shared(f64),
+    /// C√R* from the radii, C = (4/3)E* [Pa]
+    FromRadii(f64),
+    /// one per pair
+    PerPair(&'a [f64]),
+}
+
 /// Which per-pair coefficients the laws need (the others are not stored, to save memory).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Stored {
@@ -175,6 +186,15 @@ impl PairList {
     /// share one (then [`PairList::stiffnesses`] is empty).
     pub fn hertz_scale(&self) -> Option<f64> {
         if self.uniform { None } else { self.k_hertz }
+    }
+
+    /// Where the kernels take each pair's stiffness from.
+    pub fn stiffness_source(&self) -> StiffnessSource<'_> {
+        match (self.uniform_stiffness(), self.hertz_scale()) {
+            (Some(k), _) => StiffnessSource::Shared(k),
+            (None, Some(c)) => StiffnessSource::FromRadii(c),
+            (None, None) => StiffnessSource::PerPair(&self.k),
+        }
     }
 
     /// The stiffness coefficient per pair; empty when they share one

@@ -1,5 +1,6 @@
 //! The four-lane kernel (AVX2): see [`super`].
 use super::{Ctx, Rec4, SimdLaw};
+use crate::neighbor::StiffnessSource;
 use std::arch::x86_64::*;
 use wide::f64x4;
 
@@ -48,26 +49,14 @@ unsafe fn block<L: SimdLaw, const WRAP: bool, const FULL: bool>(
 ) {
     unsafe {
         let pos = ctx.pos;
-        let (js, ks) = (&ctx.list.j, ctx.list.stiffnesses());
-        let (k_all, k_hertz) = (ctx.list.uniform_stiffness(), ctx.list.hertz_scale());
+        let js = &ctx.list.j;
         let lane = _mm256_set_pd(3.0, 2.0, 1.0, 0.0);
         let valid = _mm256_cmp_pd::<_CMP_LT_OQ>(lane, _mm256_set1_pd(m as f64));
-        let (idx, k) = if FULL {
+        let idx: [usize; 4] = if FULL {
             let j = js.get_unchecked(q..q + 4);
-            let k = match (k_all, k_hertz) {
-                (Some(k), _) => _mm256_set1_pd(k),
-                (None, Some(_)) => _mm256_setzero_pd(),
-                (None, None) => _mm256_loadu_pd(ks.as_ptr().add(q)),
-            };
-            ([j[0] as usize, j[1] as usize, j[2] as usize, j[3] as usize], k)
+            [j[0] as usize, j[1] as usize, j[2] as usize, j[3] as usize]
         } else {
-            let idx: [usize; 4] = std::array::from_fn(|t| if t < m { js[q + t] as usize } else { i });
-            let k = match (k_all, k_hertz) {
-                (Some(k), _) => _mm256_and_pd(_mm256_set1_pd(k), valid),
-                (None, Some(_)) => _mm256_setzero_pd(),
-                (None, None) => _mm256_maskload_pd(ks.as_ptr().add(q), _mm256_castpd_si256(valid)),
-            };
-            (idx, k)
+            std::array::from_fn(|t| if t < m { js[q + t] as usize } else { i })
         };
         let p0 = ld(&pos[idx[0]]);
         let p1 = ld(&pos[idx[1]]);
@@ -97,13 +86,18 @@ unsafe fn block<L: SimdLaw, const WRAP: bool, const FULL: bool>(
         );
         let rs = _mm256_add_pd(pi[3], rj);
         let rs2 = _mm256_mul_pd(rs, rs);
-        // C√R*, R* = rᵢrⱼ/rₛ: the operations of the law, so the same bits
-        let k = match k_hertz {
-            Some(c) if k_all.is_none() => _mm256_mul_pd(
+        let k = match ctx.list.stiffness_source() {
+            StiffnessSource::Shared(k) if FULL => _mm256_set1_pd(k),
+            StiffnessSource::Shared(k) => _mm256_and_pd(_mm256_set1_pd(k), valid),
+            // C√R*, R* = rᵢrⱼ/rₛ: the operations of the law, so the same bits
+            StiffnessSource::FromRadii(c) => _mm256_mul_pd(
                 _mm256_set1_pd(c),
                 _mm256_sqrt_pd(_mm256_div_pd(_mm256_mul_pd(pi[3], rj), rs)),
             ),
-            _ => k,
+            StiffnessSource::PerPair(ks) if FULL => _mm256_loadu_pd(ks.as_ptr().add(q)),
+            StiffnessSource::PerPair(ks) => {
+                _mm256_maskload_pd(ks.as_ptr().add(q), _mm256_castpd_si256(valid))
+            }
         };
         let touch = _mm256_and_pd(valid, _mm256_cmp_pd::<_CMP_LT_OQ>(r2, rs2));
         // lanes without contact: r = rs, δ = 0, zero force
@@ -178,8 +172,8 @@ pub(super) unsafe fn chunk_body<L: SimdLaw>(
 ) -> (f64, f64) {
     unsafe {
         let (pos, start) = (ctx.pos, &ctx.list.start);
-        let len = match (ctx.list.uniform_stiffness(), ctx.list.hertz_scale()) {
-            (None, None) => ctx.list.j.len().min(ctx.list.stiffnesses().len()),
+        let len = match ctx.list.stiffness_source() {
+            StiffnessSource::PerPair(ks) => ctx.list.j.len().min(ks.len()),
             _ => ctx.list.j.len(),
         };
         assert!(force.len() == b - a && b < start.len() && b <= pos.len() && ctx.wrap.len() >= b);

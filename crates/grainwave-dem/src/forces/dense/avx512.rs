@@ -12,6 +12,7 @@
 //! and carry a zero force). Two blocks' forces are computed before their partners are
 //! updated. The per-pair `i` comes from [`super::DenseWorkspace`].
 use super::{Ctx, Rec4, SimdLaw};
+use crate::neighbor::StiffnessSource;
 use std::arch::x86_64::*;
 
 #[inline(always)]
@@ -110,16 +111,6 @@ unsafe fn forces<L: SimdLaw, const WRAP: bool>(
         );
         let rs = _mm512_add_pd(ri, rj);
         let rs2 = _mm512_mul_pd(rs, rs);
-        // the stiffness shared, stored per pair, or C√R* from the radii (refined estimates:
-        // within a few ulp of the law's)
-        let k = match (ctx.list.uniform_stiffness(), ctx.list.hertz_scale()) {
-            (Some(k), _) => Some(_mm512_set1_pd(k)),
-            (None, Some(_)) => None,
-            (None, None) => Some(_mm512_maskz_loadu_pd(
-                valid,
-                ctx.list.stiffnesses().as_ptr().add(q),
-            )),
-        };
         let touch = _mm512_mask_cmp_pd_mask::<_CMP_LT_OQ>(valid, r2, rs2);
         // lanes without contact: r² = rs², δ = 0, zero force
         let r2 = _mm512_mask_blend_pd(touch, rs2, r2);
@@ -127,11 +118,15 @@ unsafe fn forces<L: SimdLaw, const WRAP: bool>(
         let inv_r = super::super::simd::rsqrt8(r2);
         let r = _mm512_mul_pd(r2, inv_r);
         let delta = _mm512_max_pd(_mm512_maskz_sub_pd(touch, rs, r), _mm512_setzero_pd());
-        let (f, u) = match k {
-            Some(k) => L::elastic8_fast(k, delta),
-            None => {
-                let c = _mm512_set1_pd(ctx.list.hertz_scale().unwrap_or(0.0));
-                L::elastic8_radii(c, _mm512_mul_pd(ri, rj), rs, delta)
+        // the stiffness shared, stored per pair, or C√R* from the radii (refined estimates:
+        // within a few ulp of the law's)
+        let (f, u) = match ctx.list.stiffness_source() {
+            StiffnessSource::Shared(k) => L::elastic8_fast(_mm512_set1_pd(k), delta),
+            StiffnessSource::FromRadii(c) => {
+                L::elastic8_radii(_mm512_set1_pd(c), _mm512_mul_pd(ri, rj), rs, delta)
+            }
+            StiffnessSource::PerPair(ks) => {
+                L::elastic8_fast(_mm512_maskz_loadu_pd(valid, ks.as_ptr().add(q)), delta)
             }
         };
         acc.energy = _mm512_add_pd(acc.energy, u);
@@ -267,8 +262,8 @@ pub(super) unsafe fn chunk<L: SimdLaw>(
     unsafe {
         let start = &ctx.list.start;
         let len = ctx.list.j.len().min(ctx.pair_i.len());
-        let len = match (ctx.list.uniform_stiffness(), ctx.list.hertz_scale()) {
-            (None, None) => len.min(ctx.list.stiffnesses().len()),
+        let len = match ctx.list.stiffness_source() {
+            StiffnessSource::PerPair(ks) => len.min(ks.len()),
             _ => len,
         };
         // ranges: the plan checked every j < n and i(q) of the pairs of slots a..b in a..b

@@ -81,7 +81,7 @@ pub fn unpack_kick_energy<const D: usize>(
         g,
         groups: Disjoint::new(groups),
     };
-    apply_and_unpack(team, ws, &mut p.force, Some(kick));
+    apply_and_unpack(team, ws, &mut p.force, Some(kick), None);
     Some(kernels::sum_groups(groups))
 }
 
@@ -109,100 +109,35 @@ pub fn unpack_kick_energy_drift<const D: usize>(
     }
     ws.pending = false;
     let n = p.len();
-    let chunks = ws.chunks.len().saturating_sub(1);
     groups.resize(n.div_ceil(kernels::GROUP), [0.0; D]);
-    let mut vmax = std::mem::take(&mut ws.chunk_vmax);
-    vmax.clear();
-    vmax.resize(chunks, [0.0; 3]);
-    let mut recs = std::mem::take(&mut ws.pos);
-    {
-        let kick = Kick {
-            v: p.vel.each_mut().map(|v| Disjoint::new(&mut v[..n])),
-            inv_m: &p.inv_mass[..n],
-            m: &p.mass[..n],
-            h,
-            g,
-            groups: Disjoint::new(groups),
-        };
-        let drift = Drift {
-            x: p.pos.each_mut().map(|x| Disjoint::new(&mut x[..n])),
-            radius: &p.radius[..n],
-            dt,
-            records: Disjoint::new(&mut recs[..n]),
-            vmax: Disjoint::new(&mut vmax),
-        };
-        apply_and_unpack_drift(team, ws, kick, drift);
-    }
-    ws.pos = recs;
+    ws.chunk_vmax.clear();
+    ws.chunk_vmax.resize(ws.chunk_count(), [0.0; 3]);
+    let kick = Kick {
+        v: p.vel.each_mut().map(|v| Disjoint::new(&mut v[..n])),
+        inv_m: &p.inv_mass[..n],
+        m: &p.mass[..n],
+        h,
+        g,
+        groups: Disjoint::new(groups),
+    };
+    let drift = Drift {
+        x: p.pos.each_mut().map(|x| Disjoint::new(&mut x[..n])),
+        radius: &p.radius[..n],
+        dt,
+    };
+    apply_and_unpack(team, ws, &mut p.force, Some(kick), Some(drift));
     ws.packed = ws.planned.map(|(build, _)| build);
     ws.joined += 1;
-    let out = std::array::from_fn(|c| vmax.iter().fold(0.0, |m: f64, r| m.max(r[c])));
-    ws.chunk_vmax = vmax;
-    Some((kernels::sum_groups(groups), out))
+    let vmax = std::array::from_fn(|c| ws.chunk_vmax.iter().fold(0.0, |m: f64, r| m.max(r[c])));
+    Some((kernels::sum_groups(groups), vmax))
 }
 
-/// The next step's first half in [`unpack_kick_energy_drift`].
-struct Drift<'a, const D: usize> {
+/// The next step's first half in [`unpack_kick_energy_drift`] (its position records go
+/// into the workspace's, its max |v| per chunk into `chunk_vmax`).
+pub(super) struct Drift<'a, const D: usize> {
     x: [Disjoint<f64>; D],
     radius: &'a [f64],
     dt: f64,
-    records: Disjoint<Rec4>,
-    /// max |v| per component, per chunk
-    vmax: Disjoint<[f64; 3]>,
-}
-
-/// Each chunk on the team: the remote forces on its slots (as [`apply_and_unpack`]), then
-/// per group of slots: forces from the records (zeroing them), `kick`, `drift`.
-fn apply_and_unpack_drift<const D: usize>(
-    team: &Team,
-    ws: &mut DenseWorkspace,
-    k: Kick<'_, D>,
-    d: Drift<'_, D>,
-) {
-    let bounds = &ws.chunks;
-    let (route, route_start, out) = (&ws.route, &ws.route_start, &ws.out);
-    for o in out {
-        assert_eq!(o.remote_j.len(), o.remote, "remote partners differ from the plan");
-    }
-    let recs = Disjoint::new(&mut ws.force);
-    team.for_each(out.len(), |ch| {
-        let (a, b) = (bounds[ch], bounds[ch + 1]);
-        let gr = kernels::GROUP;
-        debug_assert!(a % gr == 0);
-        // SAFETY: chunk ch writes only its own slots, groups (chunks start at group
-        // boundaries) and maximum
-        let rec = unsafe { recs.range(a, b) };
-        apply_remote(rec, a, &route[route_start[ch]..route_start[ch + 1]], out);
-        let mut v: [&mut [f64]; D] = std::array::from_fn(|c| unsafe { k.v[c].range(a, b) });
-        let x: [&mut [f64]; D] = std::array::from_fn(|c| unsafe { d.x[c].range(a, b) });
-        let sums = unsafe { k.groups.range(a / gr, b.div_ceil(gr)) };
-        let pos = unsafe { d.records.range(a, b) };
-        let mut f = [[0.0; kernels::GROUP]; D];
-        let mut vmax = [0.0; 3];
-        for (q, s) in (0..b - a).step_by(gr).enumerate() {
-            let e = (s + gr).min(b - a);
-            let (inv_m, m) = (&k.inv_m[a + s..a + e], &k.m[a + s..a + e]);
-            transpose::from_records(&mut rec[s..e], f.each_mut().map(|c| &mut c[..e - s]));
-            let fs = f.each_ref().map(|c| &c[..e - s]);
-            let vs = v.each_mut().map(|c| &mut c[s..e]);
-            kernels::kick_energy_groups(vs, fs, inv_m, m, k.h, k.g, &mut sums[q..q + 1]);
-            for c in 0..D {
-                let vm =
-                    kernels::kick_drift(&mut x[c][s..e], &mut v[c][s..e], fs[c], inv_m, k.h, d.dt, k.g[c]);
-                vmax[c] = f64::max(vmax[c], vm);
-            }
-            transpose::to_records(
-                x.each_ref().map(|c| &c[s..e]),
-                &d.radius[a + s..a + e],
-                &mut pos[s..e],
-            );
-        }
-        unsafe { d.vmax.range(ch, ch + 1)[0] = vmax };
-    });
-    for o in &mut ws.out {
-        o.remote_j.clear();
-        o.remote_f.clear();
-    }
 }
 
 /// The remote forces of `route` (by the plan, in the order of a serial pass over the
@@ -231,12 +166,15 @@ pub(super) struct Kick<'a, const D: usize> {
 
 /// Each chunk on the team: the remote forces on its slots (by the plan's route, so in the
 /// order of a serial pass over the chunks), then its records into the particles' arrays,
-/// zeroing the records for the next evaluation, then `kick` on its slots if given.
+/// zeroing the records for the next evaluation, then `kick` on its slots if given. With
+/// `drift` (and `kick`) the forces go per group of slots from the records into `kick` and
+/// then `drift` instead, and the arrays are not written.
 pub(super) fn apply_and_unpack<const D: usize>(
     team: &Team,
     ws: &mut DenseWorkspace,
     force: &mut [Vec<f64>; D],
     kick: Option<Kick<'_, D>>,
+    drift: Option<Drift<'_, D>>,
 ) {
     let n = ws.force.len();
     let bounds = &ws.chunks;
@@ -245,23 +183,60 @@ pub(super) fn apply_and_unpack<const D: usize>(
         assert_eq!(o.remote_j.len(), o.remote, "remote partners differ from the plan");
     }
     let recs = Disjoint::new(&mut ws.force);
+    let pos = Disjoint::new(&mut ws.pos);
+    let vmax = Disjoint::new(&mut ws.chunk_vmax);
     let arrays = force.each_mut().map(|v| Disjoint::new(&mut v[..n]));
+    let gr = kernels::GROUP;
     team.for_each(out.len(), |d| {
         let (a, b) = (bounds[d], bounds[d + 1]);
-        // SAFETY: chunk d writes only its own slots (and groups: chunks start at group
-        // boundaries)
+        debug_assert!(a % gr == 0);
+        // SAFETY: chunk d writes only its own slots, groups (chunks start at group
+        // boundaries) and maximum
         let rec = unsafe { recs.range(a, b) };
         apply_remote(rec, a, &route[route_start[d]..route_start[d + 1]], out);
-        let dst: [&mut [f64]; D] = std::array::from_fn(|c| unsafe { arrays[c].range(a, b) });
-        transpose::from_records(rec, dst);
-        if let Some(k) = &kick {
-            let gr = kernels::GROUP;
-            debug_assert!(a % gr == 0);
-            let v: [&mut [f64]; D] = std::array::from_fn(|c| unsafe { k.v[c].range(a, b) });
-            let f: [&[f64]; D] = std::array::from_fn(|c| unsafe { &*arrays[c].range(a, b) });
-            let out = unsafe { k.groups.range(a / gr, b.div_ceil(gr)) };
-            kernels::kick_energy_groups(v, f, &k.inv_m[a..b], &k.m[a..b], k.h, k.g, out);
+        let joined = kick.is_some() && drift.is_some();
+        if !joined {
+            let dst: [&mut [f64]; D] = std::array::from_fn(|c| unsafe { arrays[c].range(a, b) });
+            transpose::from_records(rec, dst);
         }
+        let Some(k) = &kick else { return };
+        let mut v: [&mut [f64]; D] = std::array::from_fn(|c| unsafe { k.v[c].range(a, b) });
+        let sums = unsafe { k.groups.range(a / gr, b.div_ceil(gr)) };
+        let (inv_m, m) = (&k.inv_m[a..b], &k.m[a..b]);
+        let Some(dr) = &drift else {
+            let f: [&[f64]; D] = std::array::from_fn(|c| unsafe { &*arrays[c].range(a, b) });
+            kernels::kick_energy_groups(v, f, inv_m, m, k.h, k.g, sums);
+            return;
+        };
+        let x: [&mut [f64]; D] = std::array::from_fn(|c| unsafe { dr.x[c].range(a, b) });
+        let pos = unsafe { pos.range(a, b) };
+        let mut f = [[0.0; kernels::GROUP]; D];
+        let mut top = [0.0; 3];
+        for (q, s) in (0..b - a).step_by(gr).enumerate() {
+            let e = (s + gr).min(b - a);
+            transpose::from_records(&mut rec[s..e], f.each_mut().map(|c| &mut c[..e - s]));
+            let fs = f.each_ref().map(|c| &c[..e - s]);
+            let vs = v.each_mut().map(|c| &mut c[s..e]);
+            kernels::kick_energy_groups(vs, fs, &inv_m[s..e], &m[s..e], k.h, k.g, &mut sums[q..q + 1]);
+            for c in 0..D {
+                let vm = kernels::kick_drift(
+                    &mut x[c][s..e],
+                    &mut v[c][s..e],
+                    fs[c],
+                    &inv_m[s..e],
+                    k.h,
+                    dr.dt,
+                    k.g[c],
+                );
+                top[c] = f64::max(top[c], vm);
+            }
+            transpose::to_records(
+                x.each_ref().map(|c| &c[s..e]),
+                &dr.radius[a + s..a + e],
+                &mut pos[s..e],
+            );
+        }
+        unsafe { vmax.range(d, d + 1)[0] = top };
     });
     for o in &mut ws.out {
         o.remote_j.clear();

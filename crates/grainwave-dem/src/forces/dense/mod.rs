@@ -340,7 +340,7 @@ pub fn pair_forces_dense<const D: usize, L: LawKernel + SimdLaw>(
     if std::mem::take(&mut ws.defer) {
         ws.pending = true;
     } else {
-        fused::apply_and_unpack(team, ws, &mut p.force, None);
+        fused::apply_and_unpack(team, ws, &mut p.force, None, None);
     }
     tot.elastic_energy_j += energy;
     tot.max_overlap_m = tot.max_overlap_m.max(max_ov);
