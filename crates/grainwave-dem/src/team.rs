@@ -329,6 +329,12 @@ impl<T> Disjoint<T> {
         self.len == 0
     }
 
+    /// The shared slice's first element, for items that write scattered elements no other
+    /// item touches (writing through it is `unsafe`, with the promise of [`Disjoint::range`]).
+    pub fn as_mut_ptr(&self) -> *mut T {
+        self.ptr
+    }
+
     /// Elements `a..b`.
     ///
     /// # Safety

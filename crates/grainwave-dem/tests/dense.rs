@@ -414,3 +414,60 @@ fn a_shared_stiffness_is_stored_once() {
     let err = (dense.total_energy() - e0).abs() / e0;
     assert!(err < 1e-5, "energy error {err:e}");
 }
+
+#[test]
+fn ghosts_carry_the_forces_between_chunks() {
+    // 15³·4 = 13500 spheres: six chunks on two threads. A pair whose partner lies in a later
+    // chunk takes the partner's ghost (its position copied, the forces on it summed and
+    // added to it after the kernel). Stale ghost positions or lost ghost forces would show
+    // against the generic loop on one thread, and in the total force (Newton's third law).
+    let (cells, v, skin, steps) = (15, 2.0, 1e-6, 120);
+    let mut generic = fcc(cells, v, skin, true);
+    pool(1).install(|| run(&mut generic, steps));
+    let mut dense = fcc(cells, v, skin, false);
+    let n = dense.particles.len();
+    let p0: [f64; 3] = std::array::from_fn(|c| {
+        (0..n)
+            .map(|i| dense.particles.mass[i] * dense.particles.vel[c][i])
+            .sum()
+    });
+    pool(2).install(|| {
+        // single steps (separate halves), then joined ones, across rebuilds
+        run(&mut dense, steps / 2);
+        dense.advance((steps - steps / 2) as u64).unwrap();
+    });
+    let ws = dense.neighbors().dense();
+    assert_eq!(ws.chunk_count(), 6);
+    let (far, ghosts) = (ws.remote_pairs(), ws.ghosts());
+    assert!(
+        far > n / 10 && ghosts > 0 && ghosts < far,
+        "{far} cross-chunk pairs, {ghosts} ghosts"
+    );
+    assert!(dense.neighbors().builds >= 3, "the run should rebuild the lists");
+    assert_eq!(dense.neighbors().builds, generic.neighbors().builds);
+    let (dv, dx) = diff::<3>(&state(&generic), &state(&dense));
+    assert!(
+        dv < 1e-9 && dx < 1e-15,
+        "two threads (six chunks) vs the generic loop: velocities {dv:e} (relative), positions {dx:e} m"
+    );
+    let f = &dense.particles.force;
+    for c in 0..3 {
+        let sum: f64 = f[c].iter().sum();
+        let scale: f64 = f[c].iter().map(|x| x.abs()).sum();
+        assert!(
+            sum.abs() <= 1e-12 * scale,
+            "Σ F_{c} = {sum:e} N of Σ|F| {scale:e} N"
+        );
+        let p: f64 = (0..n)
+            .map(|i| dense.particles.mass[i] * dense.particles.vel[c][i])
+            .sum();
+        let pscale: f64 = (0..n)
+            .map(|i| dense.particles.mass[i] * dense.particles.vel[c][i].abs())
+            .sum();
+        assert!(
+            (p - p0[c]).abs() <= 1e-12 * pscale,
+            "momentum {c}: {p:e} from {:e}",
+            p0[c]
+        );
+    }
+}

@@ -183,6 +183,12 @@ pub struct PackingBench {
     /// steps that ended with the next step's first Verlet half in the same pass
     /// ([`grainwave_dem::System::advance`]; steps − 1 on the dense kernel without walls)
     pub joined_steps: u64,
+    /// chunks of the pair kernel (one on one thread)
+    pub kernel_chunks: usize,
+    /// pairs whose partners lie in different chunks (the partner's ghost takes the force)
+    pub cross_chunk_pairs: usize,
+    /// ghost records of the chunks (distinct partners in later chunks)
+    pub ghosts: usize,
     /// translational kinetic energy before the first step [J]
     pub kinetic_energy_initial_j: f64,
     /// translational kinetic energy after the last step [J]
@@ -295,6 +301,9 @@ pub fn packing(path: &std::path::Path, opt: &PackingOptions) -> Result<PackingBe
         neighbor_rebuilds: sys.neighbors().builds - builds0,
         pair_evaluations_per_step: sys.neighbors().pairs.len(),
         joined_steps: sys.neighbors().dense().joined_passes(),
+        kernel_chunks: sys.neighbors().dense().chunk_count(),
+        cross_chunk_pairs: sys.neighbors().dense().remote_pairs(),
+        ghosts: sys.neighbors().dense().ghosts(),
         kinetic_energy_initial_j: ke0,
         kinetic_energy_j: sys.kinetic_energy(),
         elastic_energy_j: sys.elastic_energy(),

@@ -29,9 +29,10 @@ fn min_image(d: __m256d, l: __m256d, il: __m256d) -> __m256d {
     _mm256_sub_pd(d, _mm256_mul_pd(l, k))
 }
 
-/// One block of up to four pairs `q..q + m` of particle `i` (`m` ≥ 1). `FULL`: the
-/// list holds four entries from `q` on (lanes past `m` then read the next particle's
-/// pairs, masked to a zero force); else those lanes use `i` itself.
+/// One block of up to four pairs `q..q + m` of particle `i` (`m` ≥ 1); lanes past `m` use
+/// `i` itself (a zero force, not added anywhere). `FULL`: the list holds four entries from
+/// `q` on (the per-pair stiffness loads all four). Partners at `end` or beyond are replaced
+/// by their ghosts, the next ones of `far` from `*at` on.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 unsafe fn block<L: SimdLaw, const WRAP: bool, const FULL: bool>(
@@ -41,23 +42,23 @@ unsafe fn block<L: SimdLaw, const WRAP: bool, const FULL: bool>(
     m: usize,
     pi: [__m256d; 4],
     acc: &mut Acc,
-    a: usize,
     end: usize,
-    force: &mut [Rec4],
-    remote_j: &mut Vec<u32>,
-    remote_f: &mut Vec<Rec4>,
+    force: *mut Rec4,
+    far: &[u32],
+    at: &mut usize,
 ) {
     unsafe {
         let pos = ctx.pos;
         let js = &ctx.list.j;
         let lane = _mm256_set_pd(3.0, 2.0, 1.0, 0.0);
         let valid = _mm256_cmp_pd::<_CMP_LT_OQ>(lane, _mm256_set1_pd(m as f64));
-        let idx: [usize; 4] = if FULL {
-            let j = js.get_unchecked(q..q + 4);
-            [j[0] as usize, j[1] as usize, j[2] as usize, j[3] as usize]
-        } else {
-            std::array::from_fn(|t| if t < m { js[q + t] as usize } else { i })
-        };
+        let mut idx: [usize; 4] = std::array::from_fn(|t| if t < m { js[q + t] as usize } else { i });
+        for j in idx.iter_mut().take(m) {
+            if *j >= end {
+                *j = far[*at] as usize;
+                *at += 1;
+            }
+        }
         let p0 = ld(&pos[idx[0]]);
         let p1 = ld(&pos[idx[1]]);
         let p2 = ld(&pos[idx[2]]);
@@ -128,26 +129,9 @@ unsafe fn block<L: SimdLaw, const WRAP: bool, const FULL: bool>(
         acc.fi = _mm256_add_pd(acc.fi, per[1]);
         acc.fi = _mm256_add_pd(acc.fi, per[2]);
         acc.fi = _mm256_add_pd(acc.fi, per[3]);
-        let top = idx[0].max(idx[1]).max(idx[2].max(idx[3]));
-        if FULL && top < end {
-            // every partner is ours; lanes past m add a zero force to a later pair's partner
-            for t in 0..4 {
-                let dst = force.get_unchecked_mut(idx[t] - a);
-                _mm256_store_pd(dst.0.as_mut_ptr(), _mm256_sub_pd(ld(dst), per[t]));
-            }
-        } else {
-            for t in 0..m {
-                let j = idx[t];
-                if j < end {
-                    let dst = &mut force[j - a];
-                    _mm256_store_pd(dst.0.as_mut_ptr(), _mm256_sub_pd(ld(dst), per[t]));
-                } else {
-                    let mut rec = Rec4::default();
-                    _mm256_store_pd(rec.0.as_mut_ptr(), per[t]);
-                    remote_j.push(j as u32);
-                    remote_f.push(rec);
-                }
-            }
+        for t in 0..m {
+            let dst = force.add(idx[t]) as *mut f64;
+            _mm256_store_pd(dst, _mm256_sub_pd(_mm256_load_pd(dst), per[t]));
         }
     }
 }
@@ -159,16 +143,16 @@ pub(super) struct Acc {
     max_ov: __m256d,
 }
 
-/// The pairs of slots `a..b`; `force` holds exactly those slots. `wrap[i]`: particle
-/// `i` has a pair across a periodic boundary (the others skip the minimum image).
+/// The pairs of slots `a..b`, their forces into the records from `force` on: the slots'
+/// and, for partners beyond `b`, the ghosts `far` (in pair order). `wrap[i]`: particle `i`
+/// has a pair across a periodic boundary (the others skip the minimum image).
 #[inline(always)]
 pub(super) unsafe fn chunk_body<L: SimdLaw>(
     ctx: &Ctx<'_>,
     a: usize,
     b: usize,
-    force: &mut [Rec4],
-    remote_j: &mut Vec<u32>,
-    remote_f: &mut Vec<Rec4>,
+    force: *mut Rec4,
+    far: &[u32],
 ) -> (f64, f64) {
     unsafe {
         let (pos, start) = (ctx.pos, &ctx.list.start);
@@ -176,7 +160,9 @@ pub(super) unsafe fn chunk_body<L: SimdLaw>(
             StiffnessSource::PerPair(ks) => ctx.list.j.len().min(ks.len()),
             _ => ctx.list.j.len(),
         };
-        assert!(force.len() == b - a && b < start.len() && b <= pos.len() && ctx.wrap.len() >= b);
+        let n = ctx.slots;
+        assert!(b < start.len() && b <= n && pos.len() >= n && ctx.wrap.len() >= b && ctx.checked);
+        debug_assert!(far.iter().all(|&g| (g as usize) < pos.len() && g as usize >= n));
         assert!(start[b] as usize <= len);
         let mut acc = Acc {
             fi: _mm256_setzero_pd(),
@@ -184,6 +170,7 @@ pub(super) unsafe fn chunk_body<L: SimdLaw>(
             max_ov: _mm256_setzero_pd(),
         };
         let end = b;
+        let mut at = 0;
         for i in a..b {
             let (q0, q1) = (start[i] as usize, start[i + 1] as usize);
             if q0 == q1 {
@@ -196,26 +183,19 @@ pub(super) unsafe fn chunk_body<L: SimdLaw>(
             let mut q = q0;
             while q < q1 {
                 let m = (q1 - q).min(4);
-                // every index below is < len (list invariant: j < n) or `i`
+                let (acc, at) = (&mut acc, &mut at);
                 match (wrap, q + 4 <= len) {
-                    (false, true) => {
-                        block::<L, false, true>(ctx, i, q, m, pi, &mut acc, a, end, force, remote_j, remote_f)
-                    }
-                    (true, true) => {
-                        block::<L, true, true>(ctx, i, q, m, pi, &mut acc, a, end, force, remote_j, remote_f)
-                    }
-                    (false, false) => block::<L, false, false>(
-                        ctx, i, q, m, pi, &mut acc, a, end, force, remote_j, remote_f,
-                    ),
-                    (true, false) => {
-                        block::<L, true, false>(ctx, i, q, m, pi, &mut acc, a, end, force, remote_j, remote_f)
-                    }
+                    (false, true) => block::<L, false, true>(ctx, i, q, m, pi, acc, end, force, far, at),
+                    (true, true) => block::<L, true, true>(ctx, i, q, m, pi, acc, end, force, far, at),
+                    (false, false) => block::<L, false, false>(ctx, i, q, m, pi, acc, end, force, far, at),
+                    (true, false) => block::<L, true, false>(ctx, i, q, m, pi, acc, end, force, far, at),
                 }
                 q += 4;
             }
-            let dst = &mut force[i - a];
-            _mm256_store_pd(dst.0.as_mut_ptr(), _mm256_add_pd(ld(dst), acc.fi));
+            let dst = force.add(i) as *mut f64;
+            _mm256_store_pd(dst, _mm256_add_pd(_mm256_load_pd(dst), acc.fi));
         }
+        assert_eq!(at, far.len(), "the plan's ghosts differ from the pairs");
         let e = to_wide(acc.energy).to_array();
         let m = to_wide(acc.max_ov).to_array();
         (
@@ -231,9 +211,8 @@ pub(super) unsafe fn chunk<L: SimdLaw>(
     ctx: &Ctx<'_>,
     a: usize,
     b: usize,
-    force: &mut [Rec4],
-    remote_j: &mut Vec<u32>,
-    remote_f: &mut Vec<Rec4>,
+    force: *mut Rec4,
+    far: &[u32],
 ) -> (f64, f64) {
-    unsafe { chunk_body::<L>(ctx, a, b, force, remote_j, remote_f) }
+    unsafe { chunk_body::<L>(ctx, a, b, force, far) }
 }

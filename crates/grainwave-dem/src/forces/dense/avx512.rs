@@ -8,9 +8,10 @@
 //! applied to every lane of a run of 16 pairs in which some particle has a pair across a
 //! periodic boundary, and to none elsewhere, where it is exactly `d` itself), the
 //! data-dependent branches being "same `i` as the previous pair" and "a partner beyond the
-//! chunk"; only the chunk's last block has masked lanes (they use slot `a` for both partners
-//! and carry a zero force). Two blocks' forces are computed before their partners are
-//! updated. The per-pair `i` comes from [`super::DenseWorkspace`].
+//! chunk" (whose lanes then take their ghosts' records, the next ones of the plan's list, in
+//! one expanding load); only the chunk's last block has masked lanes (they use slot `a` for
+//! both partners and carry a zero force). Two blocks' forces are computed before their
+//! partners are updated. The per-pair `i` comes from [`super::DenseWorkspace`].
 use super::{Ctx, Rec4, SimdLaw};
 use crate::neighbor::StiffnessSource;
 use std::arch::x86_64::*;
@@ -63,15 +64,21 @@ struct Acc {
     max_ov: __m512d,
     l: [__m512d; 3],
     il: [__m512d; 3],
+    /// the chunk's ghosts of its pairs with partners beyond it, in pair order, and how many
+    /// of them the blocks so far took
+    far: *const u32,
+    far_len: usize,
+    far_at: usize,
+    /// the chunk's end: partners at or beyond it are replaced by their ghosts
+    end: usize,
 }
 
-/// A block's pair forces as records `[Fx, Fy, Fz, 0]`, with the partners of each lane and
-/// the largest `j`.
+/// A block's pair forces as records `[Fx, Fy, Fz, 0]`, with the records of each lane's
+/// partners (`j` or its ghost, and `i`).
 struct Block {
     per: [__m256d; 8],
     jdx: [u32; 8],
     idx: [u32; 8],
-    top: usize,
 }
 
 /// The forces of the block of pairs `q..q + 8` (lanes outside `valid` masked: slot `a`,
@@ -88,11 +95,28 @@ unsafe fn forces<L: SimdLaw, const WRAP: bool>(
         let pos = ctx.pos.as_ptr();
         let fill = _mm256_set1_epi32(a as i32);
         let jv = _mm256_mask_loadu_epi32(fill, valid, ctx.list.j.as_ptr().add(q) as *const i32);
+        // partners beyond the chunk: their ghosts, the next ones of the plan's list
+        let far = _mm256_mask_cmpge_epu32_mask(valid, jv, _mm256_set1_epi32(acc.end as i32));
+        let jv = if far != 0 {
+            let k = far.count_ones() as usize;
+            assert!(
+                acc.far_at + k <= acc.far_len,
+                "the plan's ghosts differ from the pairs"
+            );
+            let g = _mm256_mask_expandloadu_epi32(jv, far, acc.far.add(acc.far_at) as *const i32);
+            acc.far_at += k;
+            g
+        } else {
+            jv
+        };
         let iv = _mm256_mask_loadu_epi32(fill, valid, ctx.pair_i.as_ptr().add(q) as *const i32);
         let mut jdx = [0u32; 8];
         let mut idx = [0u32; 8];
         _mm256_storeu_si256(jdx.as_mut_ptr() as *mut __m256i, jv);
         _mm256_storeu_si256(idx.as_mut_ptr() as *mut __m256i, iv);
+        // the indices read back from memory one by one (load ports), not extracted from the
+        // vectors (shuffle port, which the transposes need)
+        std::hint::black_box((&mut jdx, &mut idx));
         let [xj, yj, zj, rj] = gather(pos, &jdx);
         let [xi, yi, zi, ri] = gather(pos, &idx);
         let (mut dx, mut dy, mut dz) = (
@@ -157,65 +181,27 @@ unsafe fn forces<L: SimdLaw, const WRAP: bool>(
             _mm512_extractf64x4_pd::<1>(r46),
             _mm512_extractf64x4_pd::<1>(r57),
         ];
-        let top = _mm256_reduce_max_epu32(jv) as usize;
-        Block { per, jdx, idx, top }
+        Block { per, jdx, idx }
     }
 }
 
 /// Adds the block's forces to its partners in pair order: `i` (always in the chunk) in
-/// [`Acc`], `j` in its record, or in the remote buffer when `j` is at `end` or beyond.
+/// [`Acc`], `j` (or its ghost) in its record. `f0` points at record 0.
 #[inline(always)]
-unsafe fn scatter(
-    blk: &Block,
-    acc: &mut Acc,
-    a: usize,
-    end: usize,
-    force: *mut Rec4,
-    remote_j: &mut Vec<u32>,
-    remote_f: &mut Vec<Rec4>,
-) {
+unsafe fn scatter(blk: &Block, acc: &mut Acc, f0: *mut Rec4) {
     unsafe {
-        let Block { per, jdx, idx, top } = blk;
-        // relative to the chunk's first slot
-        let f0 = force.wrapping_sub(a);
-        if *top < end {
-            for t in 0..8 {
-                sum_i(acc, idx[t] as usize, per[t], f0);
-                let dj = f0.wrapping_add(jdx[t] as usize);
-                _mm256_store_pd(dj as *mut f64, _mm256_sub_pd(ld(dj), per[t]));
-            }
-        } else {
-            // without a branch per lane: a lane whose j is beyond the chunk updates a scratch
-            // record instead, and every lane is written at the end of the remote buffers,
-            // kept (the length advanced) only when remote
-            remote_j.reserve(8);
-            remote_f.reserve(8);
-            let mut scratch = Rec4::default();
-            let sp: *mut Rec4 = &mut scratch;
-            let (rj, rf) = (remote_j.as_mut_ptr(), remote_f.as_mut_ptr());
-            let mut n = remote_j.len();
-            debug_assert_eq!(n, remote_f.len());
-            for t in 0..8 {
-                sum_i(acc, idx[t] as usize, per[t], f0);
-                let j = jdx[t] as usize;
-                let far = j >= end;
-                let dj = if far { sp } else { f0.wrapping_add(j) };
-                _mm256_store_pd(dj as *mut f64, _mm256_sub_pd(ld(dj), per[t]));
-                // SAFETY: n < len + 8 ≤ capacity (reserved above)
-                *rj.add(n) = j as u32;
-                _mm256_store_pd(rf.add(n) as *mut f64, per[t]);
-                n += far as usize;
-            }
-            // SAFETY: entries up to n are written
-            remote_j.set_len(n);
-            remote_f.set_len(n);
+        let Block { per, jdx, idx } = blk;
+        for t in 0..8 {
+            sum_i(acc, idx[t] as usize, per[t], f0);
+            let dj = f0.add(jdx[t] as usize);
+            _mm256_store_pd(dj as *mut f64, _mm256_sub_pd(ld(dj), per[t]));
         }
     }
 }
 
 /// Adds a pair's force `f` to particle `i`: in a register while the pairs stay with the
 /// same particle (no chain of loads and stores through its record), into the record of the
-/// previous particle when they move on. `f0` points at slot 0 of the records.
+/// previous particle when they move on. `f0` points at record 0.
 #[inline(always)]
 unsafe fn sum_i(acc: &mut Acc, i: usize, f: __m256d, f0: *mut Rec4) {
     unsafe {
@@ -238,26 +224,15 @@ unsafe fn flush_i(acc: &Acc, f0: *mut Rec4) {
     }
 }
 
-/// The largest of eight u32 lanes.
-#[inline(always)]
-unsafe fn _mm256_reduce_max_epu32(v: __m256i) -> u32 {
-    unsafe {
-        let m = _mm_max_epu32(_mm256_castsi256_si128(v), _mm256_extracti128_si256::<1>(v));
-        let m = _mm_max_epu32(m, _mm_shuffle_epi32::<0b01_00_11_10>(m));
-        let m = _mm_max_epu32(m, _mm_shuffle_epi32::<0b10_11_00_01>(m));
-        _mm_cvtsi128_si32(m) as u32
-    }
-}
-
-/// The pairs of slots `a..b`; `force` holds exactly those slots.
+/// The pairs of slots `a..b`, their forces into the records from `force` on: the slots'
+/// and, for partners beyond `b`, the ghosts `far` (in pair order).
 #[target_feature(enable = "avx2,avx512f,avx512vl")]
 pub(super) unsafe fn chunk<L: SimdLaw>(
     ctx: &Ctx<'_>,
     a: usize,
     b: usize,
-    force: &mut [Rec4],
-    remote_j: &mut Vec<u32>,
-    remote_f: &mut Vec<Rec4>,
+    force: *mut Rec4,
+    far: &[u32],
 ) -> (f64, f64) {
     unsafe {
         let start = &ctx.list.start;
@@ -266,8 +241,14 @@ pub(super) unsafe fn chunk<L: SimdLaw>(
             StiffnessSource::PerPair(ks) => len.min(ks.len()),
             _ => len,
         };
-        // ranges: the plan checked every j < n and i(q) of the pairs of slots a..b in a..b
-        assert!(force.len() == b - a && b < start.len() && b <= ctx.pos.len() && ctx.checked);
+        // ranges: the plan checked every j < n, i(q) of the pairs of slots a..b in a..b, and
+        // made the ghosts of `far` records after the slots'
+        let n = ctx.slots;
+        assert!(b < start.len() && b <= n && ctx.pos.len() >= n && ctx.checked);
+        debug_assert!(
+            far.iter()
+                .all(|&g| (g as usize) < ctx.pos.len() && g as usize >= n)
+        );
         let (q0, q1) = (start[a] as usize, start[b] as usize);
         assert!(q0 <= q1 && q1 <= len);
         let mut acc = Acc {
@@ -277,13 +258,16 @@ pub(super) unsafe fn chunk<L: SimdLaw>(
             max_ov: _mm512_setzero_pd(),
             l: [0, 1, 2].map(|c| _mm512_set1_pd(ctx.l[c])),
             il: [0, 1, 2].map(|c| _mm512_set1_pd(ctx.il[c])),
+            far: far.as_ptr(),
+            far_len: far.len(),
+            far_at: 0,
+            end: b,
         };
-        let fp = force.as_mut_ptr();
         let mut q = q0;
         // two blocks' forces before their updates: two independent chains of arithmetic in
         // flight, and a mispredicted "same i" branch of the updates does not discard them
         let (pair_i, wb) = (ctx.pair_i, ctx.wrap_before);
-        assert!(wb.len() == ctx.pos.len() + 1);
+        assert!(wb.len() == n + 1);
         while q + 16 <= q1 {
             // the minimum image only where a particle of the 16 pairs has a pair across a
             // periodic boundary (elsewhere it is d itself, exactly)
@@ -299,8 +283,8 @@ pub(super) unsafe fn chunk<L: SimdLaw>(
                     forces::<L, false>(ctx, q + 8, 0xff, &mut acc, a),
                 )
             };
-            scatter(&x, &mut acc, a, b, fp, remote_j, remote_f);
-            scatter(&y, &mut acc, a, b, fp, remote_j, remote_f);
+            scatter(&x, &mut acc, force);
+            scatter(&y, &mut acc, force);
             q += 16;
         }
         while q < q1 {
@@ -310,10 +294,11 @@ pub(super) unsafe fn chunk<L: SimdLaw>(
                 ((1u32 << (q1 - q)) - 1) as __mmask8
             };
             let x = forces::<L, true>(ctx, q, valid, &mut acc, a);
-            scatter(&x, &mut acc, a, b, fp, remote_j, remote_f);
+            scatter(&x, &mut acc, force);
             q += 8;
         }
-        flush_i(&acc, fp.wrapping_sub(a));
+        flush_i(&acc, force);
+        assert_eq!(acc.far_at, far.len(), "the plan's ghosts differ from the pairs");
         let mut e = [0.0; 8];
         let mut m = [0.0; 8];
         _mm512_storeu_pd(e.as_mut_ptr(), acc.energy);

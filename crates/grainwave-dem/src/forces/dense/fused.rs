@@ -1,7 +1,7 @@
 //! The Verlet halves fused with the dense kernel's records: the first half writes the
-//! position records as it moves each block, the second takes the forces straight from the
-//! force records (after the cross-chunk forces), so neither reads the particles' arrays
-//! again in a pass of its own.
+//! position records (and the ghosts') as it moves each block, the second takes the forces
+//! straight from the force records (after adding the ghosts'), so neither reads the
+//! particles' arrays again in a pass of its own.
 use super::{DenseWorkspace, Rec4, transpose};
 use crate::Particles;
 use crate::integrator::kernels;
@@ -24,7 +24,7 @@ pub fn kick_drift_pack<const D: usize>(
     g: [f64; D],
 ) -> Option<[f64; D]> {
     let n = p.len();
-    if ws.planned != Some((build, team.threads())) || ws.pos.len() != n {
+    if ws.planned != Some((build, team.threads())) || ws.slots != n {
         ws.packed = None;
         return None;
     }
@@ -36,9 +36,10 @@ pub fn kick_drift_pack<const D: usize>(
         let vs = p.vel.each_mut().map(|v| Disjoint::new(&mut v[..n]));
         let (f, inv_m, radius) = (&p.force, &p.inv_mass[..n], &p.radius[..n]);
         let recs = Disjoint::new(&mut ws.pos);
+        let ws = &*ws;
         team.for_each(blocks, |k| {
             let (a, b) = (k * size, ((k + 1) * size).min(n));
-            // SAFETY: block k touches only elements a..b and its own result
+            // SAFETY: block k touches only elements a..b, their ghosts and its own result
             let (r, rec) = unsafe { (&mut o.range(k, k + 1)[0], recs.range(a, b)) };
             let x: [&mut [f64]; D] = std::array::from_fn(|c| unsafe { xs[c].range(a, b) });
             for c in 0..D {
@@ -46,6 +47,8 @@ pub fn kick_drift_pack<const D: usize>(
                 r[c] = kernels::kick_drift(x[c], v, &f[c][a..b], &inv_m[a..b], h, dt, g[c]);
             }
             transpose::to_records(x.each_ref().map(|s| &**s), &radius[a..b], rec);
+            let ghosts = recs.as_mut_ptr().wrapping_add(n);
+            unsafe { super::refresh_ghosts(rec, a, ws.ghosts_of_slots(a, b), &ws.ghost_of, ghosts) };
         });
     }
     ws.packed = Some(build);
@@ -140,17 +143,22 @@ pub(super) struct Drift<'a, const D: usize> {
     dt: f64,
 }
 
-/// The remote forces of `route` (by the plan, in the order of a serial pass over the
-/// chunks) subtracted from the records `rec` of the slots from `a` on.
-fn apply_remote(rec: &mut [Rec4], a: usize, route: &[(u32, u32)], out: &[super::ChunkOut]) {
-    for &(s, e) in route {
-        let src = &out[s as usize];
-        let (j, f) = (src.remote_j[e as usize] as usize, &src.remote_f[e as usize]);
-        // all four lanes (one vector subtraction; the fourth is 0 − 0)
-        let t = &mut rec[j - a].0;
+/// The forces summed on the ghosts `route` added to the records `rec` of the slots from `a`
+/// on that they stand for, the ghosts' records zeroed (for the next evaluation).
+///
+/// # Safety
+/// `ghosts` must be valid for the records of `route`, which no one else accesses.
+#[inline]
+unsafe fn add_ghosts(rec: &mut [Rec4], a: usize, route: &[u32], ghost_of: &[u32], ghosts: *mut Rec4) {
+    for &g in route {
+        // SAFETY: the caller's promise
+        let f = unsafe { &mut *ghosts.add(g as usize) };
+        // all four lanes (one vector addition; the fourth is 0 + 0)
+        let t = &mut rec[ghost_of[g as usize] as usize - a].0;
         for c in 0..4 {
-            t[c] -= f.0[c];
+            t[c] += f.0[c];
         }
+        *f = Rec4::default();
     }
 }
 
@@ -164,11 +172,12 @@ pub(super) struct Kick<'a, const D: usize> {
     groups: Disjoint<[f64; D]>,
 }
 
-/// Each chunk on the team: the remote forces on its slots (by the plan's route, so in the
-/// order of a serial pass over the chunks), then its records into the particles' arrays,
-/// zeroing the records for the next evaluation, then `kick` on its slots if given. With
+/// Each chunk on the team, per group of slots: the forces summed on the ghosts standing for
+/// them (in chunk order), then the records into the particles' arrays, zeroing the records
+/// (and the ghosts') for the next evaluation; then `kick` on its slots if given. With
 /// `drift` (and `kick`) the forces go per group of slots from the records into `kick` and
-/// then `drift` instead, and the arrays are not written.
+/// then `drift` instead (the group's ghosts taking its new positions), and the arrays are
+/// not written.
 pub(super) fn apply_and_unpack<const D: usize>(
     team: &Team,
     ws: &mut DenseWorkspace,
@@ -176,28 +185,36 @@ pub(super) fn apply_and_unpack<const D: usize>(
     kick: Option<Kick<'_, D>>,
     drift: Option<Drift<'_, D>>,
 ) {
-    let n = ws.force.len();
-    let bounds = &ws.chunks;
-    let (route, route_start, out) = (&ws.route, &ws.route_start, &ws.out);
-    for o in out {
-        assert_eq!(o.remote_j.len(), o.remote, "remote partners differ from the plan");
-    }
+    let n = ws.slots;
+    let (bounds, chunks) = (&ws.chunks, ws.chunk_count());
+    let (route, route_start, ghost_of) = (&ws.route, &ws.route_start, &ws.ghost_of);
     let recs = Disjoint::new(&mut ws.force);
     let pos = Disjoint::new(&mut ws.pos);
     let vmax = Disjoint::new(&mut ws.chunk_vmax);
     let arrays = force.each_mut().map(|v| Disjoint::new(&mut v[..n]));
     let gr = kernels::GROUP;
-    team.for_each(out.len(), |d| {
+    // the ghosts standing for the slots of group g, and their force and position records
+    let ghosts = |g: usize| &route[route_start[g]..route_start[g + 1]];
+    team.for_each(chunks, |d| {
+        let (ghost_f, ghost_x) = (
+            recs.as_mut_ptr().wrapping_add(n),
+            pos.as_mut_ptr().wrapping_add(n),
+        );
         let (a, b) = (bounds[d], bounds[d + 1]);
         debug_assert!(a % gr == 0);
-        // SAFETY: chunk d writes only its own slots, groups (chunks start at group
-        // boundaries) and maximum
+        // SAFETY: chunk d writes only its own slots, the ghosts standing for them, its
+        // groups (chunks start at group boundaries) and maximum
         let rec = unsafe { recs.range(a, b) };
-        apply_remote(rec, a, &route[route_start[d]..route_start[d + 1]], out);
         let joined = kick.is_some() && drift.is_some();
         if !joined {
-            let dst: [&mut [f64]; D] = std::array::from_fn(|c| unsafe { arrays[c].range(a, b) });
-            transpose::from_records(rec, dst);
+            // per group: the forces of its ghosts (while its records are in cache), then the
+            // records into the arrays
+            for s in (0..b - a).step_by(gr) {
+                let e = (s + gr).min(b - a);
+                unsafe { add_ghosts(&mut rec[s..e], a + s, ghosts((a + s) / gr), ghost_of, ghost_f) };
+                let dst: [&mut [f64]; D] = std::array::from_fn(|c| unsafe { arrays[c].range(a + s, a + e) });
+                transpose::from_records(&mut rec[s..e], dst);
+            }
         }
         let Some(k) = &kick else { return };
         let mut v: [&mut [f64]; D] = std::array::from_fn(|c| unsafe { k.v[c].range(a, b) });
@@ -214,6 +231,8 @@ pub(super) fn apply_and_unpack<const D: usize>(
         let mut top = [0.0; 3];
         for (q, s) in (0..b - a).step_by(gr).enumerate() {
             let e = (s + gr).min(b - a);
+            let g = (a + s) / gr;
+            unsafe { add_ghosts(&mut rec[s..e], a + s, ghosts(g), ghost_of, ghost_f) };
             transpose::from_records(&mut rec[s..e], f.each_mut().map(|c| &mut c[..e - s]));
             let fs = f.each_ref().map(|c| &c[..e - s]);
             let vs = v.each_mut().map(|c| &mut c[s..e]);
@@ -235,11 +254,8 @@ pub(super) fn apply_and_unpack<const D: usize>(
                 &dr.radius[a + s..a + e],
                 &mut pos[s..e],
             );
+            unsafe { super::refresh_ghosts(&pos[s..e], a + s, ghosts(g), ghost_of, ghost_x) };
         }
         unsafe { vmax.range(d, d + 1)[0] = top };
     });
-    for o in &mut ws.out {
-        o.remote_j.clear();
-        o.remote_f.clear();
-    }
 }

@@ -22,13 +22,14 @@
 //!
 //! Threads own contiguous ranges of slots (chunks balanced by pair count; with particles
 //! stored along a space-filling curve a chunk is a compact region). A chunk writes the forces
-//! of its own slots directly; a pair whose partner lies in a later chunk stores that
-//! partner's force in the chunk's remote buffer; after the kernel each chunk applies the
-//! remote forces on its slots (from earlier chunks in chunk order, each in pair order, by a
-//! route made by the plan) and unpacks its records. No atomics, no locks, and the result
-//! depends only on the chunking, which depends only on the number of threads: bitwise
-//! reproducible at a fixed thread count. The loops run on a [`Team`] (chunks and blocks
-//! claimed by whichever thread is free).
+//! of its own slots directly; a pair whose partner lies in a later chunk takes instead the
+//! partner's *ghost*, a record of the chunk's own made by the plan (the partner's position
+//! copied when it moves, the forces on it summed like a slot's), so that every block of the
+//! kernel has the same shape; after the kernel each slot adds the forces of its ghosts (in
+//! chunk order) and its records are unpacked. No atomics, no locks, and the result depends
+//! only on the chunking, which depends only on the number of threads: bitwise reproducible
+//! at a fixed thread count. The loops run on a [`Team`] (chunks and blocks claimed by
+//! whichever thread is free).
 use super::ForceTotals;
 use super::simd::SimdLaw;
 use crate::Particles;
@@ -55,9 +56,6 @@ const BLOCK: usize = 8192;
 /// What one chunk produced.
 #[derive(Debug, Clone, Default)]
 struct ChunkOut {
-    remote_j: Vec<u32>,
-    remote_f: Vec<Rec4>,
-    remote: usize,
     energy: f64,
     max_overlap: f64,
 }
@@ -79,10 +77,21 @@ pub struct DenseWorkspace {
     /// (length n + 1; AVX-512 only): a run of pairs whose particles have none skips the
     /// minimum image
     wrap_before: Vec<u32>,
-    /// remote forces by destination chunk: `(source chunk, entry of its remote buffer)`,
-    /// sources ascending and entries in pair order; chunk `d`'s are
-    /// `route[route_start[d]..route_start[d + 1]]`
-    route: Vec<(u32, u32)>,
+    /// particles of the plan: the record arrays hold `slots` records, then the ghosts
+    slots: usize,
+    /// per ghost `g` (records `slots + g`): the slot it stands for in the chunk of a pair
+    /// whose partner lies in a later chunk (its position copied there, the forces on it
+    /// summed there, then added to the slot's); chunk `k`'s ghosts are
+    /// `ghost_start[k]..ghost_start[k + 1]`
+    ghost_of: Vec<u32>,
+    ghost_start: Vec<usize>,
+    /// per pair whose partner lies beyond its chunk, in pair order: the record of its ghost
+    /// (`slots + g`); chunk `k`'s are `far[far_start[k]..far_start[k + 1]]`
+    far: Vec<u32>,
+    far_start: Vec<usize>,
+    /// ghosts by the [`kernels::GROUP`] of slots they stand for, ascending (so by chunk):
+    /// group `g`'s are `route[route_start[g]..route_start[g + 1]]`
+    route: Vec<u32>,
     route_start: Vec<usize>,
     /// every partner `j` of the list is a slot (`j < n`), checked by the plan
     checked: bool,
@@ -125,9 +134,16 @@ impl DenseWorkspace {
         self.chunks.len().saturating_sub(1)
     }
 
-    /// Number of remote (cross-chunk) partners of the current plan.
+    /// Number of pairs of the current plan whose partners lie in different chunks (each
+    /// takes its partner's ghost).
     pub fn remote_pairs(&self) -> usize {
-        self.out.iter().map(|o| o.remote).sum()
+        self.far.len()
+    }
+
+    /// Number of ghost records of the current plan (distinct partners, per chunk, in later
+    /// chunks).
+    pub fn ghosts(&self) -> usize {
+        self.ghost_of.len()
     }
 
     /// Bytes held by the workspace.
@@ -135,12 +151,8 @@ impl DenseWorkspace {
         (self.pos.capacity() + self.force.capacity()) * 32
             + self.wrap.capacity()
             + (self.pair_i.capacity() + self.wrap_before.capacity()) * 4
-            + self.route.capacity() * 8
-            + self
-                .out
-                .iter()
-                .map(|o| o.remote_j.capacity() * 4 + o.remote_f.capacity() * 32)
-                .sum::<usize>()
+            + (self.ghost_of.capacity() + self.far.capacity() + self.route.capacity()) * 4
+            + (self.ghost_start.capacity() + self.far_start.capacity() + self.route_start.capacity()) * 8
     }
 
     /// Sizes the buffers, cuts the chunks and marks the particles whose pairs may cross a
@@ -155,7 +167,7 @@ impl DenseWorkspace {
         threads: usize,
     ) {
         let n = pos[0].len();
-        if self.planned == Some((build, threads)) && self.pos.len() == n {
+        if self.planned == Some((build, threads)) && self.slots == n {
             return;
         }
         self.packed = None;
@@ -196,9 +208,6 @@ impl DenseWorkspace {
             self.pair_i.shrink_to_fit();
             self.wrap_before.shrink_to_fit();
         }
-        self.pos.resize(n, Rec4::default());
-        self.force.clear();
-        self.force.resize(n, Rec4::default());
         let want = if threads <= 1 {
             1
         } else {
@@ -237,43 +246,94 @@ impl DenseWorkspace {
         let c = self.chunks.len() - 1;
         self.out.resize_with(c, ChunkOut::default);
         self.out.truncate(c);
-        // the route, sorted by destination chunk without a second copy: count, then fill
-        let chunk_of = |j: usize| self.chunks.partition_point(|&s| s <= j) - 1;
-        self.route_start.clear();
-        self.route_start.resize(c + 1, 0);
-        for (k, o) in self.out.iter_mut().enumerate() {
-            let (a, b) = (self.chunks[k], self.chunks[k + 1]);
-            let (p0, p1) = (list.start[a] as usize, list.start[b] as usize);
-            let mut remote = 0;
-            for &j in &list.j[p0..p1] {
-                if j as usize >= b {
-                    self.route_start[chunk_of(j as usize) + 1] += 1;
-                    remote += 1;
-                }
-            }
-            o.remote = remote;
-            // room for the AVX-512 kernel's eight-lane writes past the last entry
-            o.remote_j = Vec::with_capacity(remote + 8);
-            o.remote_f = Vec::with_capacity(remote + 8);
-        }
-        for d in 0..c {
-            self.route_start[d + 1] += self.route_start[d];
-        }
-        let mut fill = self.route_start.clone();
-        self.route.clear();
-        self.route.resize(self.route_start[c], (0, 0));
+        self.ghosts_for(list, n);
+        let records = n + self.ghost_of.len();
+        assert!(
+            records <= u32::MAX as usize,
+            "too many records for the dense kernel"
+        );
+        self.slots = n;
+        self.pos.clear();
+        self.pos.resize(records, Rec4::default());
+        self.force.clear();
+        self.force.resize(records, Rec4::default());
+        self.planned = Some((build, threads));
+    }
+
+    /// The ghosts of the chunks: per chunk, its pairs' distinct partners in later chunks
+    /// (numbered in pair order of first appearance), the ghost of each such pair, and the
+    /// ghosts by destination group.
+    fn ghosts_for(&mut self, list: &PairList, n: usize) {
+        let c = self.chunks.len() - 1;
+        let mut local = vec![u32::MAX; n];
+        self.ghost_of.clear();
+        self.far.clear();
+        self.ghost_start.clear();
+        self.far_start.clear();
+        self.ghost_start.push(0);
+        self.far_start.push(0);
         for k in 0..c {
             let (a, b) = (self.chunks[k], self.chunks[k + 1]);
             let (p0, p1) = (list.start[a] as usize, list.start[b] as usize);
-            let remote = list.j[p0..p1].iter().filter(|&&j| j as usize >= b);
-            for (e, &j) in remote.enumerate() {
-                let d = chunk_of(j as usize);
-                self.route[fill[d]] = (k as u32, e as u32);
-                fill[d] += 1;
+            let g0 = self.ghost_of.len();
+            for &j in &list.j[p0..p1] {
+                if j as usize >= b {
+                    if local[j as usize] == u32::MAX {
+                        local[j as usize] = self.ghost_of.len() as u32;
+                        self.ghost_of.push(j);
+                    }
+                    self.far.push(local[j as usize]);
+                }
             }
+            for &j in &self.ghost_of[g0..] {
+                local[j as usize] = u32::MAX;
+            }
+            self.ghost_start.push(self.ghost_of.len());
+            self.far_start.push(self.far.len());
         }
-        self.route.shrink_to_fit();
-        self.planned = Some((build, threads));
+        // records of the ghosts come after the slots'
+        let base = n as u32;
+        self.far.iter_mut().for_each(|g| *g += base);
+        self.ghost_of.shrink_to_fit();
+        self.far.shrink_to_fit();
+        // by destination group without a second copy: count, then fill (ghosts ascending)
+        let gr = kernels::GROUP;
+        let groups = n.div_ceil(gr);
+        self.route_start.clear();
+        self.route_start.resize(groups + 1, 0);
+        for &j in &self.ghost_of {
+            self.route_start[j as usize / gr + 1] += 1;
+        }
+        for g in 0..groups {
+            self.route_start[g + 1] += self.route_start[g];
+        }
+        let mut fill = self.route_start.clone();
+        self.route.clear();
+        self.route.resize(self.ghost_of.len(), 0);
+        for (g, &j) in self.ghost_of.iter().enumerate() {
+            let d = j as usize / gr;
+            self.route[fill[d]] = g as u32;
+            fill[d] += 1;
+        }
+    }
+
+    /// The ghosts standing for slots in the groups of slots `a..b`.
+    fn ghosts_of_slots(&self, a: usize, b: usize) -> &[u32] {
+        let gr = kernels::GROUP;
+        &self.route[self.route_start[a / gr]..self.route_start[b.div_ceil(gr)]]
+    }
+}
+
+/// Copies the position records `recs` of the slots from `a` on into the ghosts `route`
+/// standing for them (`ghost_of[g]` is in `recs`), whose records start at `ghosts`.
+///
+/// # Safety
+/// `ghosts` must be valid for writing the records of `route`, which no one else accesses.
+unsafe fn refresh_ghosts(recs: &[Rec4], a: usize, route: &[u32], ghost_of: &[u32], ghosts: *mut Rec4) {
+    for &g in route {
+        let rec = recs[ghost_of[g as usize] as usize - a];
+        // SAFETY: the caller's promise
+        unsafe { ghosts.add(g as usize).write(rec) };
     }
 }
 
@@ -301,7 +361,7 @@ pub fn pair_forces_dense<const D: usize, L: LawKernel + SimdLaw>(
     assert!(AVAILABLE && (D == 2 || D == 3), "dense kernel unavailable");
     ws.plan(list, &p.pos, &l, skin, build, team.threads());
     if ws.packed.take() != Some(build) {
-        pack(team, p, &mut ws.pos);
+        pack(team, p, ws);
     }
     let mut l3 = [0.0; 3];
     let mut il3 = [0.0; 3];
@@ -309,6 +369,7 @@ pub fn pair_forces_dense<const D: usize, L: LawKernel + SimdLaw>(
     il3[..D].copy_from_slice(&il);
     let ctx = Ctx {
         pos: &ws.pos,
+        slots: ws.slots,
         list,
         l: l3,
         il: il3,
@@ -318,15 +379,17 @@ pub fn pair_forces_dense<const D: usize, L: LawKernel + SimdLaw>(
         checked: ws.checked,
         avx512: avx512(),
     };
-    let bounds = &ws.chunks;
+    let (bounds, far, far_start) = (&ws.chunks, &ws.far, &ws.far_start);
     {
         let force = Disjoint::new(&mut ws.force);
         let out = Disjoint::new(&mut ws.out);
         team.for_each(out.len(), |k| {
             let (a, b) = (bounds[k], bounds[k + 1]);
-            // SAFETY: chunk k writes only its own slots' records and its own output
-            let (f, o) = unsafe { (force.range(a, b), &mut out.range(k, k + 1)[0]) };
-            let (e, m) = chunk::<L>(&ctx, a, b, f, &mut o.remote_j, &mut o.remote_f);
+            // SAFETY: chunk k writes only its own slots' records, its own ghosts' (the
+            // plan's `far` of the chunk) and its own output
+            let o = unsafe { &mut out.range(k, k + 1)[0] };
+            let far = &far[far_start[k]..far_start[k + 1]];
+            let (e, m) = unsafe { chunk::<L>(&ctx, a, b, force.as_mut_ptr(), far) };
             o.energy = e;
             o.max_overlap = m;
         });
@@ -361,20 +424,27 @@ fn avx512() -> bool {
     false
 }
 
-/// `[x, y, z, r]` records from the particles' arrays, in blocks on the team.
-fn pack<const D: usize>(team: &Team, p: &Particles<D>, pos: &mut [Rec4]) {
-    let n = pos.len();
-    let recs = Disjoint::new(pos);
+/// `[x, y, z, r]` records from the particles' arrays (and their ghosts'), in blocks on the
+/// team.
+fn pack<const D: usize>(team: &Team, p: &Particles<D>, ws: &mut DenseWorkspace) {
+    let n = ws.slots;
+    let recs = Disjoint::new(&mut ws.pos);
+    let ws = &*ws;
     team.for_each(n.div_ceil(BLOCK), |k| {
         let (a, b) = (k * BLOCK, ((k + 1) * BLOCK).min(n));
-        // SAFETY: block k writes only its own records
+        // SAFETY: block k writes only its own records and the ghosts of its slots
         let blk = unsafe { recs.range(a, b) };
         transpose::to_records(p.pos.each_ref().map(|s| &s[a..b]), &p.radius[a..b], blk);
+        let ghosts = recs.as_mut_ptr().wrapping_add(n);
+        unsafe { refresh_ghosts(blk, a, ws.ghosts_of_slots(a, b), &ws.ghost_of, ghosts) };
     });
 }
 
 struct Ctx<'a> {
+    /// position records: the slots', then the ghosts'
     pos: &'a [Rec4],
+    /// number of slots
+    slots: usize,
     list: &'a PairList,
     l: [f64; 3],
     il: [f64; 3],
@@ -390,34 +460,32 @@ struct Ctx<'a> {
     avx512: bool,
 }
 
+/// The pairs of the slots `a..b`, their forces into the records from `force` on (the
+/// chunk's slots and, for the partners beyond `b`, the ghosts of `far`, in pair order).
+///
+/// # Safety
+/// `force` must hold every slot's and ghost's record, and no one else may access the chunk's
+/// slots and ghosts meanwhile.
 #[cfg(all(target_arch = "x86_64", target_feature = "avx2"))]
-fn chunk<L: SimdLaw>(
-    ctx: &Ctx<'_>,
-    a: usize,
-    b: usize,
-    force: &mut [Rec4],
-    remote_j: &mut Vec<u32>,
-    remote_f: &mut Vec<Rec4>,
-) -> (f64, f64) {
+unsafe fn chunk<L: SimdLaw>(ctx: &Ctx<'_>, a: usize, b: usize, force: *mut Rec4, far: &[u32]) -> (f64, f64) {
     // SAFETY: AVX2 is enabled at compile time (cfg above), AVX-512 checked at run time; the
     // kernel checks its ranges up front (list invariants: `start` ascending, `j[q] < n`).
     unsafe {
         if ctx.avx512 {
-            avx512::chunk::<L>(ctx, a, b, force, remote_j, remote_f)
+            avx512::chunk::<L>(ctx, a, b, force, far)
         } else {
-            avx2::chunk::<L>(ctx, a, b, force, remote_j, remote_f)
+            avx2::chunk::<L>(ctx, a, b, force, far)
         }
     }
 }
 
 #[cfg(not(all(target_arch = "x86_64", target_feature = "avx2")))]
-fn chunk<L: SimdLaw>(
+unsafe fn chunk<L: SimdLaw>(
     _ctx: &Ctx<'_>,
     _a: usize,
     _b: usize,
-    _force: &mut [Rec4],
-    _remote_j: &mut Vec<u32>,
-    _remote_f: &mut Vec<Rec4>,
+    _force: *mut Rec4,
+    _far: &[u32],
 ) -> (f64, f64) {
     unreachable!("the dense kernel needs AVX2")
 }
