@@ -58,9 +58,9 @@ pub fn kick_drift_pack<const D: usize>(
 }
 
 /// The second Verlet half of [`kernels::kick_energy_blocks`], taking the forces of the last
-/// evaluation (made with [`DenseWorkspace::defer_unpack`]) from the records: per chunk, the
-/// cross-chunk forces, the records into `p.force`, then v += h(f/m + g) and Σ m v² per
-/// [`kernels::GROUP`] into `groups` (chunks start at group boundaries), summed in order:
+/// evaluation (made with [`DenseWorkspace::defer_unpack`]) from the records: per block, the
+/// ghosts' forces, the records into `p.force`, then v += h(f/m + g) and Σ m v² per
+/// [`kernels::GROUP`] into `groups` (blocks start at group boundaries), summed in order:
 /// the same numbers as `kick_energy_blocks` after an ordinary evaluation. Returns `None`
 /// (nothing done) when no forces are pending.
 pub fn unpack_kick_energy<const D: usize>(
@@ -114,7 +114,7 @@ pub fn unpack_kick_energy_drift<const D: usize>(
     let n = p.len();
     groups.resize(n.div_ceil(kernels::GROUP), [0.0; D]);
     ws.chunk_vmax.clear();
-    ws.chunk_vmax.resize(ws.chunk_count(), [0.0; 3]);
+    ws.chunk_vmax.resize(ws.slots.div_ceil(UNPACK), [0.0; 3]);
     let kick = Kick {
         v: p.vel.each_mut().map(|v| Disjoint::new(&mut v[..n])),
         inv_m: &p.inv_mass[..n],
@@ -135,8 +135,11 @@ pub fn unpack_kick_energy_drift<const D: usize>(
     Some((kernels::sum_groups(groups), vmax))
 }
 
+/// Slots per item of [`apply_and_unpack`] (a multiple of [`kernels::GROUP`]).
+const UNPACK: usize = 16 * kernels::GROUP;
+
 /// The next step's first half in [`unpack_kick_energy_drift`] (its position records go
-/// into the workspace's, its max |v| per chunk into `chunk_vmax`).
+/// into the workspace's, its max |v| per block of [`UNPACK`] slots into `chunk_vmax`).
 pub(super) struct Drift<'a, const D: usize> {
     x: [Disjoint<f64>; D],
     radius: &'a [f64],
@@ -162,7 +165,7 @@ unsafe fn add_ghosts(rec: &mut [Rec4], a: usize, route: &[u32], ghost_of: &[u32]
     }
 }
 
-/// What [`apply_and_unpack`] does after unpacking a chunk: the second Verlet half.
+/// What [`apply_and_unpack`] does after unpacking a block: the second Verlet half.
 pub(super) struct Kick<'a, const D: usize> {
     v: [Disjoint<f64>; D],
     inv_m: &'a [f64],
@@ -172,7 +175,9 @@ pub(super) struct Kick<'a, const D: usize> {
     groups: Disjoint<[f64; D]>,
 }
 
-/// Each chunk on the team, per group of slots: the forces summed on the ghosts standing for
+/// Each block of [`UNPACK`] slots on the team (finer than the kernel's chunks: the ghosts
+/// make every group independent of the others, and small items let the threads finish
+/// together), per group of slots: the forces summed on the ghosts standing for
 /// them (in chunk order), then the records into the particles' arrays, zeroing the records
 /// (and the ghosts') for the next evaluation; then `kick` on its slots if given. With
 /// `drift` (and `kick`) the forces go per group of slots from the records into `kick` and
@@ -186,7 +191,7 @@ pub(super) fn apply_and_unpack<const D: usize>(
     drift: Option<Drift<'_, D>>,
 ) {
     let n = ws.slots;
-    let (bounds, chunks) = (&ws.chunks, ws.chunk_count());
+    let items = n.div_ceil(UNPACK);
     let (route, route_start, ghost_of) = (&ws.route, &ws.route_start, &ws.ghost_of);
     let recs = Disjoint::new(&mut ws.force);
     let pos = Disjoint::new(&mut ws.pos);
@@ -195,15 +200,15 @@ pub(super) fn apply_and_unpack<const D: usize>(
     let gr = kernels::GROUP;
     // the ghosts standing for the slots of group g, and their force and position records
     let ghosts = |g: usize| &route[route_start[g]..route_start[g + 1]];
-    team.for_each(chunks, |d| {
+    team.for_each(items, |d| {
         let (ghost_f, ghost_x) = (
             recs.as_mut_ptr().wrapping_add(n),
             pos.as_mut_ptr().wrapping_add(n),
         );
-        let (a, b) = (bounds[d], bounds[d + 1]);
+        let (a, b) = (d * UNPACK, ((d + 1) * UNPACK).min(n));
         debug_assert!(a % gr == 0);
-        // SAFETY: chunk d writes only its own slots, the ghosts standing for them, its
-        // groups (chunks start at group boundaries) and maximum
+        // SAFETY: block d writes only its own slots, the ghosts standing for them, its
+        // groups (blocks start at group boundaries) and maximum
         let rec = unsafe { recs.range(a, b) };
         let joined = kick.is_some() && drift.is_some();
         if !joined {
