@@ -104,7 +104,7 @@ pub struct DenseWorkspace {
     defer: bool,
     /// the records hold forces not yet unpacked
     pending: bool,
-    /// per chunk: max |v| per component of [`unpack_kick_energy_drift`]
+    /// per block of the joined pass: max |v| per component of [`unpack_kick_energy_drift`]
     chunk_vmax: Vec<[f64; 3]>,
     /// passes of [`unpack_kick_energy_drift`] so far
     joined: u64,
