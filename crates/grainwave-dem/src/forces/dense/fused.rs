@@ -113,8 +113,8 @@ pub fn unpack_kick_energy_drift<const D: usize>(
     ws.pending = false;
     let n = p.len();
     groups.resize(n.div_ceil(kernels::GROUP), [0.0; D]);
-    ws.chunk_vmax.clear();
-    ws.chunk_vmax.resize(ws.slots.div_ceil(UNPACK), [0.0; 3]);
+    ws.block_vmax.clear();
+    ws.block_vmax.resize(ws.slots.div_ceil(UNPACK), [0.0; 3]);
     let kick = Kick {
         v: p.vel.each_mut().map(|v| Disjoint::new(&mut v[..n])),
         inv_m: &p.inv_mass[..n],
@@ -131,7 +131,7 @@ pub fn unpack_kick_energy_drift<const D: usize>(
     apply_and_unpack(team, ws, &mut p.force, Some(kick), Some(drift));
     ws.packed = ws.planned.map(|(build, _)| build);
     ws.joined += 1;
-    let vmax = std::array::from_fn(|c| ws.chunk_vmax.iter().fold(0.0, |m: f64, r| m.max(r[c])));
+    let vmax = std::array::from_fn(|c| ws.block_vmax.iter().fold(0.0, |m: f64, r| m.max(r[c])));
     Some((kernels::sum_groups(groups), vmax))
 }
 
@@ -139,7 +139,7 @@ pub fn unpack_kick_energy_drift<const D: usize>(
 const UNPACK: usize = 16 * kernels::GROUP;
 
 /// The next step's first half in [`unpack_kick_energy_drift`] (its position records go
-/// into the workspace's, its max |v| per block of [`UNPACK`] slots into `chunk_vmax`).
+/// into the workspace's, its max |v| per block of [`UNPACK`] slots into `block_vmax`).
 pub(super) struct Drift<'a, const D: usize> {
     x: [Disjoint<f64>; D],
     radius: &'a [f64],
@@ -195,7 +195,7 @@ pub(super) fn apply_and_unpack<const D: usize>(
     let (route, route_start, ghost_of) = (&ws.route, &ws.route_start, &ws.ghost_of);
     let recs = Disjoint::new(&mut ws.force);
     let pos = Disjoint::new(&mut ws.pos);
-    let vmax = Disjoint::new(&mut ws.chunk_vmax);
+    let vmax = Disjoint::new(&mut ws.block_vmax);
     let arrays = force.each_mut().map(|v| Disjoint::new(&mut v[..n]));
     let gr = kernels::GROUP;
     // the ghosts standing for the slots of group g, and their force and position records

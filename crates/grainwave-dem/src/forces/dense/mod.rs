@@ -81,10 +81,8 @@ pub struct DenseWorkspace {
     slots: usize,
     /// per ghost `g` (records `slots + g`): the slot it stands for in the chunk of a pair
     /// whose partner lies in a later chunk (its position copied there, the forces on it
-    /// summed there, then added to the slot's); chunk `k`'s ghosts are
-    /// `ghost_start[k]..ghost_start[k + 1]`
+    /// summed there, then added to the slot's), chunk by chunk
     ghost_of: Vec<u32>,
-    ghost_start: Vec<usize>,
     /// per pair whose partner lies beyond its chunk, in pair order: the record of its ghost
     /// (`slots + g`); chunk `k`'s are `far[far_start[k]..far_start[k + 1]]`
     far: Vec<u32>,
@@ -105,7 +103,7 @@ pub struct DenseWorkspace {
     /// the records hold forces not yet unpacked
     pending: bool,
     /// per block of the joined pass: max |v| per component of [`unpack_kick_energy_drift`]
-    chunk_vmax: Vec<[f64; 3]>,
+    block_vmax: Vec<[f64; 3]>,
     /// passes of [`unpack_kick_energy_drift`] so far
     joined: u64,
 }
@@ -152,7 +150,7 @@ impl DenseWorkspace {
             + self.wrap.capacity()
             + (self.pair_i.capacity() + self.wrap_before.capacity()) * 4
             + (self.ghost_of.capacity() + self.far.capacity() + self.route.capacity()) * 4
-            + (self.ghost_start.capacity() + self.far_start.capacity() + self.route_start.capacity()) * 8
+            + (self.far_start.capacity() + self.route_start.capacity()) * 8
     }
 
     /// Sizes the buffers, cuts the chunks and marks the particles whose pairs may cross a
@@ -268,9 +266,7 @@ impl DenseWorkspace {
         let mut local = vec![u32::MAX; n];
         self.ghost_of.clear();
         self.far.clear();
-        self.ghost_start.clear();
         self.far_start.clear();
-        self.ghost_start.push(0);
         self.far_start.push(0);
         for k in 0..c {
             let (a, b) = (self.chunks[k], self.chunks[k + 1]);
@@ -288,7 +284,6 @@ impl DenseWorkspace {
             for &j in &self.ghost_of[g0..] {
                 local[j as usize] = u32::MAX;
             }
-            self.ghost_start.push(self.ghost_of.len());
             self.far_start.push(self.far.len());
         }
         // records of the ghosts come after the slots'
