@@ -290,3 +290,55 @@ fn bad_input_names_the_key_file_or_line() {
         fails(&["prepare", s(&p), "--out", s(&out)], &["simulation.dimension"]);
     }
 }
+
+/// Small polydisperse layers rearrange during compression (a stage's pressure can drop
+/// below the one before): every seed must still reach the target, at low and high pressure.
+#[test]
+fn small_polydisperse_layers_jam_for_every_seed() {
+    let tmp = tempfile::tempdir().unwrap();
+    let toml = tmp.path().join("layer.toml");
+    std::fs::write(
+        &toml,
+        "[simulation]\ndimension = 2\nseed = 1\n\n\
+         [materials.glass]\nyoung_modulus = 63e9\npoisson_ratio = 0.23\ndensity = 2500.0\n\n\
+         [[species]]\nname = \"bead\"\nshape = \"sphere\"\nmaterial = \"glass\"\nradius = 1.25e-3\n\n\
+         [box]\nsize = [0.09, 0.024]\nperiodic = [false, true]\nwalls = true\n\n\
+         [prepare.mixture]\npacking_fraction = 0.5\n[[prepare.mixture.components]]\nradius_min = 1.0e-3\nradius_max = 2.0e-3\n\n\
+         [[prepare.steps]]\nkind = \"compress\"\nreduced_pressure = 1e-4\n",
+    )
+    .unwrap();
+    let mut packings = std::collections::BTreeSet::new();
+    for target in ["1e-4", "1e-6"] {
+        for seed in 1..=8 {
+            let out = tmp.path().join(format!("s{seed}_{target}.csv"));
+            let seed_key = format!("simulation.seed={seed}");
+            let p_key = format!("prepare.steps.0.reduced_pressure={target}");
+            let o = grainwave(&[
+                "prepare",
+                s(&toml),
+                "--out",
+                s(&out),
+                "-q",
+                "--no-plots",
+                "--set",
+                &seed_key,
+                "--set",
+                &p_key,
+            ]);
+            assert!(o.status.success(), "seed {seed}, p/E* = {target}: {}", text(&o));
+            let sm = summary(&tmp.path().join(format!("s{seed}_{target}")));
+            let p = sm["stats"]["pressure_over_e_star"].as_f64().unwrap();
+            let want: f64 = target.parse().unwrap();
+            assert!(
+                (p / want - 1.0).abs() <= 0.0101,
+                "seed {seed}: p/E* = {p}, target {want}"
+            );
+            packings.insert(format!(
+                "{:.12}",
+                sm["stats"]["packing_fraction"].as_f64().unwrap()
+            ));
+        }
+    }
+    // the seed reaches the placement: sixteen different packings
+    assert_eq!(packings.len(), 16);
+}
