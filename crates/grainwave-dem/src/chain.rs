@@ -348,6 +348,7 @@ pub fn overlap_for_force(c: &PairCoeff, f: f64) -> f64 {
     match c.kind {
         PairKind::Linear => f / c.k,
         PairKind::Power32 => (f / c.k).powf(2.0 / 3.0),
+        PairKind::LineLog => c.line.map_or(f64::NAN, |l| l.overlap(f)),
     }
 }
 
@@ -359,6 +360,7 @@ pub fn force_for_overlap(c: &PairCoeff, delta: f64) -> f64 {
     match c.kind {
         PairKind::Linear => c.k * delta,
         PairKind::Power32 => c.k * delta.powf(1.5),
+        PairKind::LineLog => c.line.map_or(f64::NAN, |l| l.force(delta)),
     }
 }
 
@@ -367,5 +369,6 @@ pub fn tangent_stiffness(c: &PairCoeff, delta: f64) -> f64 {
     match c.kind {
         PairKind::Linear => c.k,
         PairKind::Power32 => 1.5 * c.k * delta.max(0.0).sqrt(),
+        PairKind::LineLog => c.line.map_or(f64::NAN, |l| l.stiffness(delta)),
     }
 }

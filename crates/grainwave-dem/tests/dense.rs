@@ -471,3 +471,50 @@ fn ghosts_carry_the_forces_between_chunks() {
         );
     }
 }
+
+/// Spheres and disks in one layer (Hertz: sphere pairs F = kδ^{3/2}, disk pairs the linear
+/// line law): no single law, so the generic loop runs even without recording, and its
+/// forces must start from zero every step, as in the recorded run.
+#[test]
+fn mixed_laws_take_the_generic_loop_with_or_without_recording() {
+    let build = |record: bool| {
+        let (rows, cols) = (12, 12);
+        let a = D_M * (1.0 - 2e-4);
+        let h = a * 3f64.sqrt() / 2.0;
+        let mut b = SystemBuilder::<2>::new();
+        let sphere = b.add_species(glass());
+        let disk = b.add_species(Species {
+            name: "disk".into(),
+            shape: Shape::Cylinder { length_m: D_M },
+            ..glass()
+        });
+        let mut rnd = Lcg(5);
+        for r in 0..rows {
+            for c in 0..cols {
+                let x = (c as f64 + 0.5 * (r % 2) as f64) * a;
+                let s = if (r + c) % 2 == 0 { sphere } else { disk };
+                b.add_particle(
+                    [x, r as f64 * h],
+                    [0.5 * rnd.next(), 0.5 * rnd.next()],
+                    0.5 * D_M,
+                    s,
+                    None,
+                );
+            }
+        }
+        b.simbox(SimBox::new([0.0; 2], [cols as f64 * a, rows as f64 * h], [true; 2]).unwrap())
+            .contact(NormalModel::Hertz, 1.0)
+            .dt(1e-8)
+            .record_contacts(record);
+        b.build().unwrap()
+    };
+    let (mut recorded, mut plain) = (build(true), build(false));
+    assert_eq!(plain.laws().uniform_kind(), None);
+    let e0 = plain.total_energy();
+    run(&mut recorded, 2000);
+    run(&mut plain, 2000);
+    let (dv, dx) = diff::<2>(&state(&recorded), &state(&plain));
+    assert!(dv < 1e-12 && dx < 1e-18, "velocities {dv:e}, positions {dx:e} m");
+    let err = (plain.total_energy() - e0).abs() / e0;
+    assert!(err < 3e-5, "energy error {err:e}");
+}

@@ -29,6 +29,7 @@
 //! should call [`LogLineContact::force_from`] with the contact's previous force, which
 //! takes 1–2 iterations when the overlap changed by less than ~1e-4 relative.
 
+use crate::collision::Collision;
 use crate::error::{Result, TheoryError, poisson, positive, positive_or_inf};
 
 /// Linearised line-contact stiffness k = πE*L/4 [N/m] (the thesis's eq. 2.25).
@@ -220,6 +221,85 @@ impl LogLineContact {
         0.5 * p * p * self.c * (self.l0 - (self.beta * p).ln() - 0.5) * self.length
     }
 
+    /// Force P(δ) [N] and elastic energy U(δ) [J] with one inversion (the force loops' call).
+    #[inline]
+    pub fn force_energy(&self, delta: f64) -> (f64, f64) {
+        if delta.is_nan() || delta <= 0.0 {
+            return (0.0, 0.0);
+        }
+        if delta >= self.delta_s {
+            return (self.linear_tail(delta), self.elastic_energy(delta));
+        }
+        let f = self.force(delta);
+        let p = f / self.length;
+        (
+            f,
+            0.5 * p * p * self.c * (self.l0 - (self.beta * p).ln() - 0.5) * self.length,
+        )
+    }
+
+    /// The contact length L [m].
+    pub fn length(&self) -> f64 {
+        self.length
+    }
+
+    /// Elastic head-on collision at approach speed `v` [m/s] with effective mass `m_star`
+    /// [kg]: δ_max from U(δ_max) = ½m*v² (bisection on the monotone energy), F_max = P(δ_max)
+    /// and t_c = 2∫₀^δmax dδ/√(v² − 2U(δ)/m*), integrated in s with δ = δ_max(1 − s²), which
+    /// removes the turning point's singularity (composite Simpson, 2000 panels; ~1e-9).
+    pub fn collision(&self, m_star: f64, v: f64) -> Result<Collision> {
+        positive("m_star", m_star)?;
+        positive("v", v)?;
+        let e = 0.5 * m_star * v * v;
+        let mut hi = self.delta_s;
+        while self.elastic_energy(hi) < e {
+            hi *= 2.0;
+            if !hi.is_finite() {
+                return Err(TheoryError::OutsideValidity {
+                    what: "logarithmic line contact",
+                    message: format!("no overlap stores the kinetic energy {e:e} J"),
+                });
+            }
+        }
+        let mut lo = 0.0;
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if self.elastic_energy(mid) < e {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+            if hi - lo <= 1e-15 * hi {
+                break;
+            }
+        }
+        let dm = 0.5 * (lo + hi);
+        let fm = self.force(dm);
+        let f = |s: f64| {
+            if s == 0.0 {
+                // v² − 2U/m* ≈ 2F(δ_max)δ_max s²/m* near the turning point
+                2.0 * dm / (2.0 * fm * dm / m_star).sqrt()
+            } else {
+                let d = dm * (1.0 - s * s);
+                2.0 * dm * s
+                    / (v * v - 2.0 * self.elastic_energy(d) / m_star)
+                        .max(f64::MIN_POSITIVE)
+                        .sqrt()
+            }
+        };
+        let n = 4000;
+        let h = 1.0 / n as f64;
+        let mut sum = f(0.0) + f(1.0);
+        for k in 1..n {
+            sum += if k % 2 == 1 { 4.0 } else { 2.0 } * f(k as f64 * h);
+        }
+        Ok(Collision {
+            contact_time_s: 2.0 * sum * h / 3.0,
+            max_overlap_m: dm,
+            max_force_n: fm,
+        })
+    }
+
     /// Overlap [m] above which the law is continued linearly (b = 4R_min/e²).
     pub fn log_branch_limit(&self) -> f64 {
         self.delta_s
@@ -294,12 +374,52 @@ mod tests {
             let dp = (c.force(d + h) - c.force(d - h)) / (2.0 * h);
             assert_relative_eq!(dp, c.stiffness(d), max_relative = 1e-5);
         }
+        // force and energy in one call
+        for &d in &[lim * 1e-6, lim * 0.3, lim * 1.5] {
+            let (f, u) = c.force_energy(d);
+            assert_relative_eq!(f, c.force(d), max_relative = 1e-15);
+            assert_relative_eq!(u, c.elastic_energy(d), max_relative = 1e-14);
+        }
+        assert_eq!(c.force_energy(-1.0), (0.0, 0.0));
         // continuity at the switch
         assert_relative_eq!(
             c.force(lim * (1.0 - 1e-12)),
             c.force(lim * (1.0 + 1e-12)),
             max_relative = 1e-9
         );
+    }
+
+    #[test]
+    fn collision_quadrature_matches_a_direct_integration() {
+        // m*δ'' = −P(δ) from δ = 0, δ' = v, by RK4 with a small step, to the release
+        let c = thesis();
+        let m = 800.0 * std::f64::consts::PI * 9e-6 * 3e-3 / 2.0;
+        for &v in &[0.01, 1.0] {
+            let col = c.collision(m, v).unwrap();
+            let dt = col.contact_time_s / 200_000.0;
+            let acc = |d: f64| -c.force(d) / m;
+            let (mut d, mut u, mut t, mut dmax) = (0.0f64, v, 0.0, 0.0f64);
+            loop {
+                let (k1d, k1u) = (u, acc(d));
+                let (k2d, k2u) = (u + 0.5 * dt * k1u, acc(d + 0.5 * dt * k1d));
+                let (k3d, k3u) = (u + 0.5 * dt * k2u, acc(d + 0.5 * dt * k2d));
+                let (k4d, k4u) = (u + dt * k3u, acc(d + dt * k3d));
+                let dn = d + dt / 6.0 * (k1d + 2.0 * k2d + 2.0 * k3d + k4d);
+                let un = u + dt / 6.0 * (k1u + 2.0 * k2u + 2.0 * k3u + k4u);
+                if dn <= 0.0 {
+                    // linear interpolation of the crossing
+                    t += dt * d / (d - dn);
+                    break;
+                }
+                (d, u, t) = (dn, un, t + dt);
+                dmax = dmax.max(d);
+            }
+            assert_relative_eq!(t, col.contact_time_s, max_relative = 1e-6);
+            assert_relative_eq!(dmax, col.max_overlap_m, max_relative = 1e-6);
+            assert_relative_eq!(col.max_force_n, c.force(col.max_overlap_m), max_relative = 1e-15);
+        }
+        assert!(c.collision(0.0, 1.0).is_err());
+        assert!(c.collision(1e-4, -1.0).is_err());
     }
 
     #[test]

@@ -240,3 +240,61 @@ fn sweep_runs_a_grid_and_keeps_failed_variants_as_rows() {
     let b = s["power_laws"][0]["exponent"].as_f64().unwrap();
     assert!((b - 0.2).abs() < 0.01, "exponent {b}");
 }
+
+/// The cylinders of the thesis chain with the logarithmic line law: the summary names the
+/// law, the first contact lasts as long as the law's energy integral says (not the
+/// linearised π√(m*/k)), and the gap-model theory uses that contact time.
+#[test]
+fn the_logarithmic_line_law_runs_with_its_own_theory() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mut tc = Vec::new();
+    for (name, scenario) in [("log", "log_line_chain.toml"), ("lin", "linear_chain.toml")] {
+        let out = tmp.path().join(name);
+        let o = run(&[
+            "run",
+            example(scenario).to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--set",
+            "output.plots=false",
+            "-q",
+        ]);
+        assert!(o.status.success(), "{}", text(&o));
+        let s: Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+        let first = s["contacts"]["first_duration_s"].as_f64().unwrap();
+        let theory = s["theory"]["contact_time_s"].as_f64().unwrap();
+        assert!(
+            (first / theory - 1.0).abs() < 1e-3,
+            "{name}: t_c {first} vs {theory}"
+        );
+        assert_eq!(s["wave"]["theory"], "gap_model_speed", "{name}");
+        let rel = s["wave"]["relative_difference"].as_f64().unwrap();
+        assert!(rel.abs() < 1e-3, "{name}: front vs gap model {rel}");
+        tc.push((s["contact_model"].as_str().unwrap().to_string(), first));
+    }
+    assert_eq!(tc[0].0, "hertz-cylinder-log");
+    assert_eq!(tc[1].0, "linear");
+    // softer at 1 m/s: physics.md's cylinders, 5.04e-4 s against 4.13e-4 s
+    assert!(tc[0].1 > 1.15 * tc[1].1, "{tc:?}");
+    // elastic only: a restitution below 1 is refused, naming the key and the file
+    let o = run(&[
+        "run",
+        example("log_line_chain.toml").to_str().unwrap(),
+        "--out",
+        tmp.path().join("bad").to_str().unwrap(),
+        "--set",
+        "contact.restitution=0.8",
+    ]);
+    let t = text(&o)
+        .replace('│', " ")
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    assert!(!o.status.success());
+    assert!(
+        t.contains("contact.restitution") && t.contains("elastic only"),
+        "{t}"
+    );
+    assert!(!tmp.path().join("bad").exists());
+}

@@ -34,6 +34,8 @@ impl DampingCoefficients {
         let c = match kind {
             PairKind::Linear => self.linear,
             PairKind::Power32 => self.tsuji,
+            // elastic only (refused with damping by `ContactLaws::new`)
+            PairKind::LineLog => 0.0,
         };
         c * (m_eff * k).sqrt()
     }

@@ -4,7 +4,9 @@
 //! walls, into per-pair coefficients ([`PairCoeff`]) computed once per neighbour-list build.
 //! The force loops then evaluate a [`LawKernel`] on plain arrays. Each law lives in its own
 //! file; adding one means writing the file and adding a [`PairKind`] and a match arm in
-//! [`mixed`].
+//! [`mixed`]. A law that needs more than one coefficient per pair (the logarithmic line law,
+//! [`line_log`]) keeps each pair's law in [`PairCoeff::line`], stored beside the pair and
+//! wall lists, and is evaluated by [`LawKernel::elastic_in`].
 //!
 //! All laws are compressive only (F = 0 for δ ≤ 0). With damping the total normal force is
 //! clamped at ≥ 0 (never attractive), and the damping coefficient is calibrated so that a
@@ -12,6 +14,7 @@
 
 pub mod damping;
 pub mod hertz;
+pub mod line_log;
 pub mod linear;
 pub mod mixed;
 pub mod tangential;
@@ -29,6 +32,9 @@ pub enum NormalModel {
     /// walls), the thesis's linearised line contact k = πE*L/4 between cylinders, and the
     /// elliptical Hertz contact F = Cδ^{3/2} between a sphere and a cylinder.
     Hertz,
+    /// As [`NormalModel::Hertz`], but cylinders touch each other and walls with the
+    /// logarithmic line law ([`line_log`]; softer at low load). Elastic only.
+    HertzCylinderLog,
 }
 
 /// Where the linear law's stiffness comes from.
@@ -49,6 +55,8 @@ pub enum PairKind {
     Linear = 0,
     /// F = kδ^{3/2}, U = (2/5)kδ^{5/2}; Tsuji dashpot α√(m*k) δ^{1/4} δ̇
     Power32 = 1,
+    /// the logarithmic line law of each pair ([`line_log`]); undamped
+    LineLog = 2,
 }
 
 /// Coefficients of one contact, fixed while the pair is in the neighbour list.
@@ -60,8 +68,11 @@ pub struct PairCoeff {
     pub k: f64,
     /// damping coefficient multiplying `scale(δ)·δ̇` [N·s/m or N·s/m^{5/4}]
     pub damp: f64,
-    /// tangential stiffness coefficient: k_t = kt·√δ (power 3/2) or kt (linear) [N/m^{3/2} or N/m]
+    /// tangential stiffness coefficient: k_t = kt·√δ (power 3/2) or kt (linear, line) [N/m^{3/2} or N/m]
     pub kt: f64,
+    /// the pair's logarithmic line law ([`PairKind::LineLog`]; `k` is then the linearised
+    /// πE*L/4, for reference only)
+    pub line: Option<line_log::LogLineContact>,
 }
 
 /// A law evaluated in the force loops.
@@ -77,6 +88,33 @@ pub trait LawKernel: Sync {
     fn damping_scale(&self, kind: u8, delta: f64) -> f64;
     /// dF/dδ at overlap δ > 0 [N/m].
     fn tangent_stiffness(&self, kind: u8, k: f64, delta: f64) -> f64;
+    /// [`LawKernel::elastic`] of contact `q` of a list whose per-pair line laws are `line`
+    /// (empty unless some pair is [`PairKind::LineLog`]).
+    #[inline(always)]
+    fn elastic_in(
+        &self,
+        kind: u8,
+        k: f64,
+        delta: f64,
+        line: &[Option<line_log::LogLineContact>],
+        q: usize,
+    ) -> (f64, f64) {
+        let _ = (line, q);
+        self.elastic(kind, k, delta)
+    }
+    /// [`LawKernel::tangent_stiffness`] of contact `q` (see [`LawKernel::elastic_in`]).
+    #[inline(always)]
+    fn tangent_stiffness_in(
+        &self,
+        kind: u8,
+        k: f64,
+        delta: f64,
+        line: &[Option<line_log::LogLineContact>],
+        q: usize,
+    ) -> f64 {
+        let _ = (line, q);
+        self.tangent_stiffness(kind, k, delta)
+    }
 }
 
 /// The contact laws of a system: model, restitution and the species/wall tables.
@@ -128,6 +166,44 @@ impl ContactLaws {
                 "contact.stiffness",
                 format!("{k} N/m; it must be a finite number > 0, or \"material\""),
             ));
+        }
+        if model == NormalModel::HertzCylinderLog
+            && let Some(s) = species.iter().find(|s| matches!(s.shape, Shape::Cylinder { .. }))
+        {
+            if restitution < 1.0 {
+                return Err(DemError::invalid(
+                    "contact.restitution",
+                    format!(
+                        "{restitution}: the logarithmic line law (model \"hertz-cylinder-log\", species `{}`) is elastic \
+                         only (with a fixed dashpot its restitution would depend on the impact speed); set restitution = 1, \
+                         or use model = \"hertz\" (the linearised line law k = πE*L/4) for damped disks",
+                        s.name
+                    ),
+                ));
+            }
+            if walls.iter().any(|w| w.is_some()) {
+                return Err(DemError::invalid(
+                    "walls.material",
+                    "the logarithmic line law (model \"hertz-cylinder-log\") takes walls as rigid flats (a 2-D elastic \
+                     half-space has no finite displacement): remove the walls' material, or use model = \"hertz\"",
+                ));
+            }
+            for a in species {
+                for b in species {
+                    if let (Shape::Cylinder { .. }, Shape::Cylinder { .. }) = (a.shape, b.shape) {
+                        let r = 1e-3;
+                        if line_log::pair_law(a, r, b, r).is_none() || line_log::wall_law(a, r).is_none() {
+                            return Err(DemError::invalid(
+                                "contact.model",
+                                format!(
+                                    "species `{}` and `{}`: no logarithmic line law for these materials",
+                                    a.name, b.name
+                                ),
+                            ));
+                        }
+                    }
+                }
+            }
         }
         let mut laws = ContactLaws {
             model,
@@ -197,7 +273,8 @@ impl ContactLaws {
     /// effective modulus: then each pair's stiffness is [`hertz::stiffness`]`(E*, R*)` from
     /// the radii alone (the neighbour list need not store it).
     pub fn hertz_sphere_modulus(&self) -> Option<f64> {
-        if self.model != NormalModel::Hertz || !self.species.iter().all(|s| s.shape == Shape::Sphere) {
+        let hertz = matches!(self.model, NormalModel::Hertz | NormalModel::HertzCylinderLog);
+        if !hertz || !self.species.iter().all(|s| s.shape == Shape::Sphere) {
             return None;
         }
         let first = self.species.first()?;
@@ -211,6 +288,7 @@ impl ContactLaws {
     }
 
     /// The kind every pair shares, if all do (the force loop then skips the per-pair dispatch).
+    /// Never [`PairKind::LineLog`]: its per-pair laws are always dispatched per pair.
     pub fn uniform_kind(&self) -> Option<PairKind> {
         self.uniform
     }
@@ -226,7 +304,7 @@ impl ContactLaws {
             }
         }
         let first = *kinds.first()?;
-        kinds.iter().all(|k| *k == first).then_some(first)
+        (first != PairKind::LineLog && kinds.iter().all(|k| *k == first)).then_some(first)
     }
 
     fn kind_of(&self, a: &Shape, b: Option<&Shape>) -> PairKind {
@@ -238,7 +316,23 @@ impl ContactLaws {
                 }
                 _ => PairKind::Power32,
             },
+            NormalModel::HertzCylinderLog => match (a, b) {
+                (Shape::Cylinder { .. }, Some(Shape::Cylinder { .. })) | (Shape::Cylinder { .. }, None) => {
+                    PairKind::LineLog
+                }
+                _ => PairKind::Power32,
+            },
         }
+    }
+
+    /// True when some pair or wall contact uses the logarithmic line law (the lists then keep
+    /// each contact's law).
+    pub fn has_line_log(&self) -> bool {
+        self.model == NormalModel::HertzCylinderLog
+            && self
+                .species
+                .iter()
+                .any(|s| matches!(s.shape, Shape::Cylinder { .. }))
     }
 
     /// Coefficients for particles (species, radius [m], mass [kg]) `i` and `j`.
@@ -254,6 +348,10 @@ impl ContactLaws {
                     linear::line_contact_stiffness(e_star, line_length(&a.shape, &b.shape))
                 }
             },
+            PairKind::LineLog => {
+                let e_star = a.material.effective_modulus(&b.material);
+                linear::line_contact_stiffness(e_star, line_length(&a.shape, &b.shape))
+            }
             PairKind::Power32 => {
                 let e_star = a.material.effective_modulus(&b.material);
                 match (a.shape, b.shape) {
@@ -276,6 +374,9 @@ impl ContactLaws {
             k,
             damp: self.damping.coefficient(kind, m_eff, k),
             kt,
+            line: (kind == PairKind::LineLog)
+                .then(|| line_log::pair_law(a, ri, b, rj))
+                .flatten(),
         }
     }
 
@@ -294,7 +395,7 @@ impl ContactLaws {
         let g = tangential::effective_shear_modulus(a, b);
         match kind {
             PairKind::Power32 => 8.0 * g * r_star.sqrt(),
-            PairKind::Linear => {
+            PairKind::Linear | PairKind::LineLog => {
                 let e = match b {
                     Some(b) => a.effective_modulus(b),
                     None => a.plane_strain_modulus(),
@@ -317,6 +418,7 @@ impl ContactLaws {
                 NormalModel::Linear(LinearStiffness::Pair(k)) => 2.0 * k,
                 _ => linear::line_contact_stiffness(e_star, line_length(&a.shape, &a.shape)),
             },
+            PairKind::LineLog => linear::line_contact_stiffness(e_star, line_length(&a.shape, &a.shape)),
             PairKind::Power32 => hertz::stiffness(e_star, ri),
         };
         let kt = self.tangential_coefficient(kind, k, &a.material, self.walls[w].as_ref(), ri);
@@ -325,6 +427,9 @@ impl ContactLaws {
             k,
             damp: self.damping.coefficient(kind, mi, k),
             kt,
+            line: (kind == PairKind::LineLog)
+                .then(|| line_log::wall_law(a, ri))
+                .flatten(),
         }
     }
 }

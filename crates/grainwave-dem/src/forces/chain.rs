@@ -48,7 +48,7 @@ pub fn chain_forces<const D: usize, L: LawKernel, const DAMP: bool, const RECORD
         let touching = delta > 0.0;
         let dp = delta.max(0.0);
         let kind = if L::MIXED { list.kind[q] } else { 0 };
-        let (fel, u) = law.elastic(kind, kk[q], dp);
+        let (fel, u) = law.elastic_in(kind, kk[q], dp, &list.line, q);
         let inv_r = 1.0 / r;
         let f = if DAMP {
             let ddot = -vn * inv_r;

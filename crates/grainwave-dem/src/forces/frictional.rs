@@ -253,7 +253,7 @@ pub fn pair_forces_frictional<const D: usize, L: LawKernel, const DAMP: bool, co
             let nn: [f64; D] = std::array::from_fn(|c| d[c] / r);
             let kind = if L::MIXED { list.kind[q] } else { 0 };
             let kind_t = if L::MIXED { kind } else { L::KIND };
-            let (fel, u) = law.elastic(kind, list.stiffness(q, i, j, radius), delta);
+            let (fel, u) = law.elastic_in(kind, list.stiffness(q, i, j, radius), delta, &list.line, q);
             let (ri, rj) = (radius[i] - 0.5 * delta, radius[j] - 0.5 * delta);
             let (wi, wj) = (omega_of(rot, i), omega_of(rot, j));
             let w_sum = [
@@ -385,7 +385,7 @@ pub fn wall_forces_frictional<const D: usize, L: LawKernel, const DAMP: bool, co
             // n̂ from the wall to the particle is −n (the outward normal points away)
             let nn: [f64; D] = std::array::from_fn(|c| -nw[c]);
             let kind = list.kind[q];
-            let (fel, u) = law.elastic(kind, list.k[q], delta);
+            let (fel, u) = law.elastic_in(kind, list.k[q], delta, &list.line, q);
             let ri = radius[i] - 0.5 * delta;
             let wi = omega_of(rot, i);
             let wxn = omega_cross([ri * wi[0], ri * wi[1], ri * wi[2]], &nn);
@@ -413,7 +413,7 @@ pub fn wall_forces_frictional<const D: usize, L: LawKernel, const DAMP: bool, co
             tot.elastic_energy_j += u + ut;
             tot.damping_power_w += dp;
             tot.max_overlap_m = tot.max_overlap_m.max(delta);
-            kw += law.tangent_stiffness(kind, list.k[q], delta);
+            kw += law.tangent_stiffness_in(kind, list.k[q], delta, &list.line, q);
             if RECORD {
                 rec.wall_overlap[w][q] = delta;
                 rec.wall_force[w][q] = fnt;

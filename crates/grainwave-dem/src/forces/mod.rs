@@ -103,7 +103,7 @@ pub fn pair_forces<const D: usize, L: LawKernel, const DAMP: bool, const RECORD:
             let delta = rs - r;
             let inv_r = 1.0 / r;
             let kind = if L::MIXED { list.kind[q] } else { 0 };
-            let (fel, u) = law.elastic(kind, list.stiffness(q, i, j, &p.radius), delta);
+            let (fel, u) = law.elastic_in(kind, list.stiffness(q, i, j, &p.radius), delta, &list.line, q);
             let mut f = fel;
             if DAMP {
                 // δ̇ = −(v_i − v_j)·n̂ with n̂ = d/r pointing from j to i
@@ -178,7 +178,7 @@ pub fn wall_forces<const D: usize, L: LawKernel, const DAMP: bool, const RECORD:
                 continue;
             }
             let kind = if L::MIXED { list.kind[q] } else { 0 };
-            let (fel, u) = law.elastic(kind, list.k[q], delta);
+            let (fel, u) = law.elastic_in(kind, list.k[q], delta, &list.line, q);
             let mut f = fel;
             if DAMP {
                 // δ̇ = (v_p − v_w)·n̂
@@ -192,7 +192,7 @@ pub fn wall_forces<const D: usize, L: LawKernel, const DAMP: bool, const RECORD:
             }
             tot.elastic_energy_j += u;
             tot.max_overlap_m = tot.max_overlap_m.max(delta);
-            kw += law.tangent_stiffness(kind, list.k[q], delta);
+            kw += law.tangent_stiffness_in(kind, list.k[q], delta, &list.line, q);
             if RECORD {
                 rec.wall_overlap[w][q] = delta;
                 rec.wall_force[w][q] = f;

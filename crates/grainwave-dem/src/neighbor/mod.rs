@@ -6,6 +6,7 @@
 mod cells;
 pub mod order;
 
+use crate::contact::line_log::LogLineContact;
 use crate::contact::{ContactLaws, PairCoeff};
 use crate::{DemError, Particles, SimBox, Wall};
 
@@ -35,6 +36,9 @@ pub struct PairList {
     pub kind: Vec<u8>,
     /// tangential stiffness coefficient per pair (empty without friction)
     pub kt: Vec<f64>,
+    /// each pair's logarithmic line law ([`crate::contact::PairKind::LineLog`] pairs; `None`
+    /// for the others; empty when no pair uses it)
+    pub line: Vec<Option<LogLineContact>>,
     stored: Stored,
 }
 
@@ -60,6 +64,8 @@ pub struct Stored {
     pub kt: bool,
     /// sums of radii
     pub rsum: bool,
+    /// logarithmic line laws
+    pub line: bool,
 }
 
 impl Stored {
@@ -70,6 +76,7 @@ impl Stored {
             kind: laws.uniform_kind().is_none(),
             kt: laws.tangential().is_active(),
             rsum: false,
+            line: laws.has_line_log(),
         }
     }
 }
@@ -97,6 +104,7 @@ impl PairList {
         self.rsum.clear();
         self.kind.clear();
         self.kt.clear();
+        self.line.clear();
         self.stored = stored;
     }
 
@@ -114,6 +122,9 @@ impl PairList {
         }
         if self.stored.kt {
             self.kt.push(c.kt);
+        }
+        if self.stored.line {
+            self.line.push(c.line);
         }
     }
 
@@ -254,6 +265,9 @@ pub struct WallList {
     pub kind: Vec<u8>,
     /// tangential stiffness coefficient per candidate
     pub kt: Vec<f64>,
+    /// each candidate's logarithmic line law (`None` for other laws; empty when no contact
+    /// uses it)
+    pub line: Vec<Option<LogLineContact>>,
 }
 
 /// The neighbour lists and the state that decides when to rebuild them.
@@ -474,6 +488,8 @@ impl<const D: usize> NeighborList<D> {
             list.damp.clear();
             list.kind.clear();
             list.kt.clear();
+            list.line.clear();
+            let line = laws.has_line_log();
             for i in 0..n {
                 let d = wall.distance(&p.position(i));
                 if d < p.radius[i] + self.skin {
@@ -483,6 +499,9 @@ impl<const D: usize> NeighborList<D> {
                     list.damp.push(c.damp);
                     list.kind.push(c.kind as u8);
                     list.kt.push(c.kt);
+                    if line {
+                        list.line.push(c.line);
+                    }
                 }
             }
         }

@@ -99,14 +99,15 @@ pub struct CompressReport {
     pub fire_steps: u64,
 }
 
-/// The exponent β of F ∝ δ^β that dominates the contacts (1 linear, 3/2 Hertz).
+/// The exponent β of F ∝ δ^β that dominates the contacts (1 linear or line, 3/2 Hertz).
 pub fn force_exponent<const D: usize>(sys: &System<D>) -> f64 {
     match sys.laws().uniform_kind() {
-        Some(PairKind::Linear) => 1.0,
+        Some(PairKind::Linear | PairKind::LineLog) => 1.0,
         Some(PairKind::Power32) => 1.5,
         None => {
+            // the logarithmic line law is linear up to its logarithm
             let kinds = &sys.neighbors().pairs.kind;
-            let lin = kinds.iter().filter(|&&k| k == PairKind::Linear as u8).count();
+            let lin = kinds.iter().filter(|&&k| k != PairKind::Power32 as u8).count();
             if 2 * lin > kinds.len() { 1.0 } else { 1.5 }
         }
     }

@@ -6,6 +6,7 @@
 //! Wall contacts carry their normal force only.
 use crate::System;
 use crate::contact::PairKind;
+use crate::contact::line_log::LogLineContact;
 use crate::simbox::min_image;
 
 /// One contact.
@@ -41,11 +42,14 @@ impl<const D: usize> Contact<D> {
     }
 }
 
-/// Elastic normal force of a law kind at overlap δ [N].
+/// Elastic normal force of a law kind (or of a contact's own logarithmic line law) at
+/// overlap δ [N].
 #[inline]
-pub fn elastic_force(kind: u8, k: f64, delta: f64) -> f64 {
+pub fn elastic_force(kind: u8, k: f64, line: Option<&LogLineContact>, delta: f64) -> f64 {
     if delta <= 0.0 {
         0.0
+    } else if let Some(c) = line {
+        c.force(delta)
     } else if kind == PairKind::Power32 as u8 {
         k * delta * delta.sqrt()
     } else {
@@ -85,7 +89,12 @@ pub fn contacts<const D: usize>(sys: &System<D>) -> Vec<Contact<D>> {
                 normal: std::array::from_fn(|c| d[c] / r),
                 branch: d,
                 overlap_m: delta,
-                normal_force_n: elastic_force(kind, list.stiffness(q, i, j, &p.radius), delta),
+                normal_force_n: elastic_force(
+                    kind,
+                    list.stiffness(q, i, j, &p.radius),
+                    list.line.get(q).and_then(|c| c.as_ref()),
+                    delta,
+                ),
                 tangential_force_n: ft,
             });
         }
@@ -112,7 +121,7 @@ pub fn contacts<const D: usize>(sys: &System<D>) -> Vec<Contact<D>> {
                 normal,
                 branch: std::array::from_fn(|c| normal[c] * dist.max(0.0)),
                 overlap_m: delta,
-                normal_force_n: elastic_force(kind, k, delta),
+                normal_force_n: elastic_force(kind, k, wl.line.get(q).and_then(|c| c.as_ref()), delta),
                 tangential_force_n: [0.0; D],
             });
         }

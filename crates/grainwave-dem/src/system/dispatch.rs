@@ -30,7 +30,7 @@ impl<const D: usize> System<D> {
     pub(super) fn compute_forces(&mut self) {
         let simd_chain = D == 1 && self.neighbors.is_chain();
         let frictional = self.laws.needs_rotation();
-        let dense = self.dense_possible();
+        let dense = self.dense_selected();
         let p = &mut self.particles;
         if !dense {
             for c in 0..D {
@@ -53,7 +53,8 @@ impl<const D: usize> System<D> {
             (Some(PairKind::Power32), d, r) if simd_chain => self.chain_1d_with(&HertzKernel, d, r),
             (Some(PairKind::Linear), d, r) => self.forces_with(&LinearKernel, d, r, frictional),
             (Some(PairKind::Power32), d, r) => self.forces_with(&HertzKernel, d, r, frictional),
-            (None, d, r) => self.forces_with(&MixedKernel, d, r, frictional),
+            // the logarithmic line law is never uniform: per pair, below
+            (None | Some(PairKind::LineLog), d, r) => self.forces_with(&MixedKernel, d, r, frictional),
         }
     }
 

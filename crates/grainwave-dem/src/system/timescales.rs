@@ -3,6 +3,7 @@
 //! 2π√(m*/k) of the closed ones (linearised at their overlap).
 use super::System;
 use crate::contact::PairKind;
+use crate::contact::line_log::LogLineContact;
 use crate::simbox::min_image;
 
 /// The shortest time scales [s] (`None` where no contact of that kind exists).
@@ -32,9 +33,12 @@ impl ContactTimescales {
     }
 }
 
-fn collision(kind: u8, k: f64, m: f64, v: f64) -> Option<f64> {
+fn collision(kind: u8, k: f64, line: Option<&LogLineContact>, m: f64, v: f64) -> Option<f64> {
     if !(v > 0.0) {
         return None;
+    }
+    if let Some(c) = line {
+        return crate::contact::line_log::collision_time(c, m, v);
     }
     let c = if kind == PairKind::Power32 as u8 {
         grainwave_theory::hertz::collision(k, m, v)
@@ -44,8 +48,10 @@ fn collision(kind: u8, k: f64, m: f64, v: f64) -> Option<f64> {
     c.ok().map(|c| c.contact_time_s)
 }
 
-fn tangent(kind: u8, k: f64, delta: f64) -> f64 {
-    if kind == PairKind::Power32 as u8 {
+fn tangent(kind: u8, k: f64, line: Option<&LogLineContact>, delta: f64) -> f64 {
+    if let Some(c) = line {
+        c.stiffness(delta)
+    } else if kind == PairKind::Power32 as u8 {
         1.5 * k * delta.sqrt()
     } else {
         k
@@ -64,10 +70,10 @@ impl<const D: usize> System<D> {
         );
         let uniform = self.laws.uniform_kind().map(|k| k as u8);
         let (mut coll, mut per) = (f64::INFINITY, f64::INFINITY);
-        let mut see = |kind: u8, k: f64, m: f64, delta: f64| {
+        let mut see = |kind: u8, k: f64, line: Option<&LogLineContact>, m: f64, delta: f64| {
             if delta > 0.0 {
-                per = per.min(2.0 * std::f64::consts::PI * (m / tangent(kind, k, delta)).sqrt());
-            } else if let Some(t) = collision(kind, k, m, speed) {
+                per = per.min(2.0 * std::f64::consts::PI * (m / tangent(kind, k, line, delta)).sqrt());
+            } else if let Some(t) = collision(kind, k, line, m, speed) {
                 coll = coll.min(t);
             }
         };
@@ -82,6 +88,7 @@ impl<const D: usize> System<D> {
                 see(
                     kind,
                     list.stiffness(q, i, j, &p.radius),
+                    list.line.get(q).and_then(|c| c.as_ref()),
                     m,
                     list.radius_sum(q, i, j, &p.radius) - r2.sqrt(),
                 );
@@ -93,6 +100,7 @@ impl<const D: usize> System<D> {
                 see(
                     wl.kind[q],
                     wl.k[q],
+                    wl.line.get(q).and_then(|c| c.as_ref()),
                     p.mass[i],
                     p.radius[i] - w.distance(&p.position(i)),
                 );
@@ -102,7 +110,7 @@ impl<const D: usize> System<D> {
         for w in 0..self.walls.len() {
             for i in 0..p.len() {
                 let c = self.laws.wall(w, p.species[i], p.radius[i], p.mass[i]);
-                see(c.kind as u8, c.k, p.mass[i], -1.0);
+                see(c.kind as u8, c.k, c.line.as_ref(), p.mass[i], -1.0);
             }
         }
         ContactTimescales {

@@ -239,7 +239,7 @@ pub fn to_chain_spec(l: &Loaded) -> Result<ChainSpec, ScenarioError> {
     };
     // contact
     let model = match s.contact.model {
-        ModelName::Hertz => {
+        ModelName::Hertz | ModelName::HertzCylinderLog => {
             if let StiffnessSpec::Value(_) = s.contact.stiffness {
                 return Err(l.error_at(
                     "contact.stiffness",
@@ -247,7 +247,11 @@ pub fn to_chain_spec(l: &Loaded) -> Result<ChainSpec, ScenarioError> {
                      takes its stiffness from the material",
                 ));
             }
-            NormalModel::Hertz
+            if s.contact.model == ModelName::Hertz {
+                NormalModel::Hertz
+            } else {
+                NormalModel::HertzCylinderLog
+            }
         }
         ModelName::Linear => NormalModel::Linear(match s.contact.stiffness {
             StiffnessSpec::Material => LinearStiffness::Material,

@@ -203,7 +203,7 @@ pub const KEYS: &[KeyDoc] = &[
         "contact.model",
         "—",
         "\"hertz\"",
-        "\"hertz\": spheres F = (4/3)E*√R*δ^{3/2}, cylinders the linearised line contact k = πE*L/4; \"linear\": F = kδ."
+        "\"hertz\": spheres F = (4/3)E*√R*δ^{3/2}, cylinders the linearised line contact k = πE*L/4; \"hertz-cylinder-log\": as \"hertz\", but cylinders touch each other and walls with the logarithmic line law δ = (P'/(πE*))[ln(4R₁/b) + ln(4R₂/b) − 1] (physics.md §1; elastic only: `contact.restitution` must be 1; walls are rigid flats, no wall material); \"linear\": F = kδ. The summary names the model (`contact_model`)."
     ),
     k!(
         "contact.stiffness",

@@ -118,14 +118,18 @@ pub fn contact_laws(
 ) -> Result<(NormalModel, f64, TangentialModel, Option<Rolling>), ScenarioError> {
     let c = &l.scenario.contact;
     let model = match c.model {
-        ModelName::Hertz => {
+        ModelName::Hertz | ModelName::HertzCylinderLog => {
             if let StiffnessSpec::Value(_) = c.stiffness {
                 return Err(l.error_at(
                     "contact.stiffness",
                     "a stiffness number applies to the linear law only",
                 ));
             }
-            NormalModel::Hertz
+            if c.model == ModelName::Hertz {
+                NormalModel::Hertz
+            } else {
+                NormalModel::HertzCylinderLog
+            }
         }
         ModelName::Linear => NormalModel::Linear(match c.stiffness {
             StiffnessSpec::Material => LinearStiffness::Material,

@@ -262,7 +262,7 @@ pub struct ChainSection {
 
 named_choice!(
     /// `contact.model`
-    ModelName { Hertz => "hertz", Linear => "linear" }
+    ModelName { Hertz => "hertz", HertzCylinderLog => "hertz-cylinder-log", Linear => "linear" }
 );
 
 /// `contact.stiffness`: "material" or a pair stiffness [N/m].
@@ -301,7 +301,7 @@ impl<'de> Deserialize<'de> for StiffnessSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ContactSection {
-    /// "hertz" or "linear"
+    /// "hertz", "hertz-cylinder-log" or "linear"
     #[serde(default = "default_model")]
     pub model: ModelName,
     /// linear law: "material" (cylinders) or a pair stiffness [N/m]

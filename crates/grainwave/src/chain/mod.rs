@@ -197,6 +197,10 @@ pub fn timescales(spec: &ChainSpec, layout: &ChainLayout) -> Timescales {
                 PairKind::Power32 => {
                     grainwave_theory::hertz::collision(c.k, m_eff, v).map(|c| c.contact_time_s)
                 }
+                PairKind::LineLog => match c.line {
+                    Some(l) => l.collision(m_eff, v).map(|c| c.contact_time_s),
+                    None => continue,
+                },
             };
             if let Ok(tc) = tc {
                 collision = collision.min(tc);

@@ -208,7 +208,11 @@ pub fn describe(o: &Outcome) -> String {
             _ => ", touching".to_string(),
         }
     };
-    format!("{}-bead chain of {shape}s{comp}, {exc}", s.count())
+    let law = match o.layout.pair_coeff.first().map(|c| c.kind) {
+        Some(grainwave_dem::contact::PairKind::LineLog) => " (logarithmic line contacts)",
+        _ => "",
+    };
+    format!("{}-bead chain of {shape}s{law}{comp}, {exc}", s.count())
 }
 
 /// Assembles the summary.

@@ -122,6 +122,8 @@ fn first_collision(spec: &ChainSpec, layout: &ChainLayout) -> Option<th::collisi
     match c.kind {
         PairKind::Linear => th::linear::collision(c.k, m_eff, v).ok(),
         PairKind::Power32 => th::hertz::collision(c.k, m_eff, v).ok(),
+        // the law's own energy integral
+        PairKind::LineLog => c.line.and_then(|l| l.collision(m_eff, v).ok()),
     }
 }
 
@@ -181,6 +183,8 @@ pub fn report(
                 t.sound_speed_m_per_s = th::chain::sound_speed(diameter, u.k, u.mass).ok();
                 t.cutoff_frequency_hz = th::chain::cutoff_frequency(u.k, u.mass).ok();
             }
+            // zero stiffness at δ = 0: no linear sound speed, no solitary-wave closed form
+            PairKind::LineLog => {}
         }
     }
     if let (Some(d), Excitation::Striker { velocity_m_s, .. }) = (gap, spec.excitation)
@@ -205,7 +209,7 @@ pub fn report(
                     force_behind_n: f64::NAN,
                 }),
             PairKind::Power32 => th::shock::hertz_shock(up, u.k, f0, diameter, u.mass).ok(),
-            PairKind::Linear => {
+            PairKind::Linear | PairKind::LineLog => {
                 th::shock::rankine_hugoniot(up, d0.max(0.0), diameter - d0.max(0.0), u.mass, |d| {
                     force_for_overlap(&c, d)
                 })

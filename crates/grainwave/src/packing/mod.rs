@@ -77,7 +77,9 @@ pub fn plan<const D: usize>(loaded: &Loaded, opts: &Options) -> Result<Plan<D>, 
     // time the contacts on a provisional build
     let mut probe = setup.builder.clone();
     probe.dt(1.0);
-    let sys = probe.build()?;
+    let sys = probe
+        .build()
+        .map_err(|e| grainwave_io::scenario::dem_error(loaded, e))?;
     // open contacts close at the excitation speed, or at what gravity gives over the box
     let g = sys.gravity.at(0.0).iter().map(|x| x * x).sum::<f64>().sqrt();
     let height = s

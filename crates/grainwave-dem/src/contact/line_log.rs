@@ -1,0 +1,71 @@
+//! Logarithmic line contact between parallel cylinders (disks), the 2-D Hertz law
+//! (physics.md §1; Puttock & Thwaite 1969; Johnson 1985 ch. 4–5), model
+//! [`super::NormalModel::HertzCylinderLog`]:
+//!
+//! δ = P'·Σᵢ cᵢ(2 ln(4Rᵢ/b) − 1),  cᵢ = (1 − νᵢ²)/(πEᵢ),  b = √(4P'R*/(πE*)),  P' = P/L,
+//!
+//! δ the approach of the two axes (the DEM overlap), L the shorter cylinder. A wall is a
+//! rigid flat (its term vanishes: a 2-D elastic half-space has no finite displacement).
+//! The inverse P(δ) is [`grainwave_theory::cylinder::LogLineContact`] (Newton, exact to
+//! ~1e-15); each pair's law is precomputed at every neighbour-list build and kept beside
+//! the pair list. Softer than the linearised k = πE*L/4 at low load; elastic only.
+use super::PairKind;
+use crate::{Material, Shape, Species};
+pub use grainwave_theory::cylinder::LogLineContact;
+
+/// The law of two cylinders of radii `ri`, `rj` [m]; `None` unless both are cylinders.
+pub fn pair_law(a: &Species, ri: f64, b: &Species, rj: f64) -> Option<LogLineContact> {
+    let (Shape::Cylinder { length_m: la }, Shape::Cylinder { length_m: lb }) = (a.shape, b.shape) else {
+        return None;
+    };
+    let (ma, mb) = (&a.material, &b.material);
+    LogLineContact::new(
+        ri,
+        ma.young_modulus_pa,
+        ma.poisson_ratio,
+        rj,
+        mb.young_modulus_pa,
+        mb.poisson_ratio,
+        la.min(lb),
+    )
+    .ok()
+}
+
+/// The law of a cylinder of radius `r` [m] against a rigid flat wall; `None` for a sphere.
+pub fn wall_law(a: &Species, r: f64) -> Option<LogLineContact> {
+    let Shape::Cylinder { length_m } = a.shape else {
+        return None;
+    };
+    let m: &Material = &a.material;
+    LogLineContact::cylinder_wall(r, m.young_modulus_pa, m.poisson_ratio, length_m).ok()
+}
+
+/// Force [N] and elastic energy [J] of contact `q` of a list whose laws are `line`.
+#[inline(always)]
+pub fn elastic(line: &[Option<LogLineContact>], q: usize, delta: f64) -> (f64, f64) {
+    match line.get(q) {
+        Some(Some(c)) => c.force_energy(delta),
+        _ => (f64::NAN, f64::NAN),
+    }
+}
+
+/// dF/dδ [N/m] of contact `q` at overlap δ.
+#[inline]
+pub fn tangent_stiffness(line: &[Option<LogLineContact>], q: usize, delta: f64) -> f64 {
+    match line.get(q) {
+        Some(Some(c)) => c.stiffness(delta),
+        _ => f64::NAN,
+    }
+}
+
+/// True for the logarithmic law's kind.
+#[inline(always)]
+pub fn is_line_log(kind: u8) -> bool {
+    kind == PairKind::LineLog as u8
+}
+
+/// The law's elastic collision time [s] at approach speed `v` [m/s] with effective mass `m`
+/// [kg] ([`LogLineContact::collision`]).
+pub fn collision_time(c: &LogLineContact, m: f64, v: f64) -> Option<f64> {
+    c.collision(m, v).ok().map(|c| c.contact_time_s)
+}
