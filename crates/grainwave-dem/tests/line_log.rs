@@ -70,6 +70,9 @@ fn disk_collision_is_the_quadrature_of_the_logarithmic_law() {
         assert!(v[0].abs() < 1e-3 * v0 && (v[1] / v0 - 1.0).abs() < 1e-4, "{v:?}");
         let drift = run.energy.max_relative_drift(&run.sys);
         assert!(drift < 1e-4, "energy drift {drift}");
+        // the automatic step's cheap bound is a lower bound, and not a loose one
+        let bound = grainwave_dem::contact::line_log::collision_time_bound(&c, m_star, v0).unwrap();
+        assert!(bound < tc && bound > 0.7 * tc, "v0 {v0}: bound {bound} vs {tc}");
         // softer than the linearised law πE*L/4 at these loads: a longer contact
         let lin = grainwave_theory::linear::collision(layout.pair_coeff[0].k, m_star, v0).unwrap();
         assert!(

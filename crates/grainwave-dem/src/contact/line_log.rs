@@ -64,8 +64,32 @@ pub fn is_line_log(kind: u8) -> bool {
     kind == PairKind::LineLog as u8
 }
 
-/// The law's elastic collision time [s] at approach speed `v` [m/s] with effective mass `m`
-/// [kg] ([`LogLineContact::collision`]).
-pub fn collision_time(c: &LogLineContact, m: f64, v: f64) -> Option<f64> {
-    c.collision(m, v).ok().map(|c| c.contact_time_s)
+/// A lower bound of the law's elastic collision time [s] at approach speed `v` [m/s] with
+/// effective mass `m` [kg], cheap enough for every contact of a packing (the automatic time
+/// step): the stiffness grows with δ, so P(δ)/δ ≤ k(δ_max) and, by Sturm comparison,
+/// t_c ≥ π√(m/k(δ_max)), with U(δ_max) = ½mv² (bisection). [`LogLineContact::collision`]
+/// gives the exact time.
+pub fn collision_time_bound(c: &LogLineContact, m: f64, v: f64) -> Option<f64> {
+    let e = 0.5 * m * v * v;
+    if !(e > 0.0 && e.is_finite()) {
+        return None;
+    }
+    let mut hi = c.log_branch_limit();
+    while c.elastic_energy(hi) < e {
+        hi *= 2.0;
+        if !hi.is_finite() {
+            return None;
+        }
+    }
+    let mut lo = 0.0;
+    while hi - lo > 1e-9 * hi {
+        let mid = 0.5 * (lo + hi);
+        if c.elastic_energy(mid) < e {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let k = c.stiffness(hi);
+    (k > 0.0 && k.is_finite()).then(|| std::f64::consts::PI * (m / k).sqrt())
 }

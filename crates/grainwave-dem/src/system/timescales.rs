@@ -38,7 +38,7 @@ fn collision(kind: u8, k: f64, line: Option<&LogLineContact>, m: f64, v: f64) ->
         return None;
     }
     if let Some(c) = line {
-        return crate::contact::line_log::collision_time(c, m, v);
+        return crate::contact::line_log::collision_time_bound(c, m, v);
     }
     let c = if kind == PairKind::Power32 as u8 {
         grainwave_theory::hertz::collision(k, m, v)

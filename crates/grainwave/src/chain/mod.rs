@@ -197,10 +197,15 @@ pub fn timescales(spec: &ChainSpec, layout: &ChainLayout) -> Timescales {
                 PairKind::Power32 => {
                     grainwave_theory::hertz::collision(c.k, m_eff, v).map(|c| c.contact_time_s)
                 }
-                PairKind::LineLog => match c.line {
-                    Some(l) => l.collision(m_eff, v).map(|c| c.contact_time_s),
-                    None => continue,
-                },
+                PairKind::LineLog => {
+                    match c
+                        .line
+                        .and_then(|l| grainwave_dem::contact::line_log::collision_time_bound(&l, m_eff, v))
+                    {
+                        Some(t) => Ok(t),
+                        None => continue,
+                    }
+                }
             };
             if let Ok(tc) = tc {
                 collision = collision.min(tc);
