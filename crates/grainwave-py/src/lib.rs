@@ -18,6 +18,7 @@
 
 pub mod convert;
 pub mod errors;
+pub mod inversion;
 pub mod photoelastic;
 pub mod progress;
 pub mod record;
@@ -60,7 +61,10 @@ mod _grainwave {
     use crate::video::{PyVideo, open_video};
 
     #[pymodule_export]
-    use crate::photoelastic::{invert, render_disk, render_network};
+    use crate::inversion::invert;
+
+    #[pymodule_export]
+    use crate::photoelastic::{render_disk, render_network};
 
     #[pymodule_init]
     fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -21,6 +21,7 @@ pub mod deposit;
 pub mod fire;
 pub mod lattice;
 pub mod mixture;
+pub mod radius;
 pub mod random;
 pub mod relax;
 pub mod stats;

@@ -5,6 +5,7 @@
 //! as a whole. [`Scenario::to_toml`] writes the resolved scenario (every default filled in).
 
 pub mod chain;
+pub mod contact;
 pub mod error;
 pub mod keys;
 pub mod locate;

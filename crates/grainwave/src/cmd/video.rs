@@ -14,6 +14,9 @@ use indicatif::{ProgressBar, ProgressStyle};
 use miette::{IntoDiagnostic, Result, miette};
 use std::path::{Path, PathBuf};
 
+mod difference;
+mod front;
+
 /// Arguments of `grainwave video`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -26,9 +29,9 @@ enum Sub {
     /// Header of a movie: size, frames, bit depth, rate, trigger, duration, camera.
     Info(InfoArgs),
     /// Summed intensity in ROIs, arrival picks (line pairs), time of flight, speed, plots.
-    Front(FrontArgs),
+    Front(front::FrontArgs),
     /// Difference frames |I(n) − I(n−k)| or |I(n) − I(ref)| as PNGs and an animation.
-    Diff(DiffArgs),
+    Diff(difference::DiffArgs),
     /// Many drop recordings at several heights: speed statistics and power-law fits.
     Batch(BatchArgs),
     /// Write a synthetic movie of a front moving at a known speed (for tests and demos).
@@ -91,89 +94,6 @@ struct InfoArgs {
 }
 
 #[derive(clap::Args, Debug)]
-struct FrontArgs {
-    /// CINE file, TIFF, PNG, folder of images or glob pattern
-    file: PathBuf,
-    /// region of interest: `[NAME=]strip:ROW[:HEIGHT]`, `[NAME=]rect:X:Y:W:H` or `full`; repeat in wave order
-    #[arg(long, value_name = "SPEC")]
-    roi: Vec<String>,
-    /// ROI file (TOML, `[[roi]]` tables)
-    #[arg(long, value_name = "TOML")]
-    roi_file: Option<PathBuf>,
-    /// object-side scale [m/px] for speeds in m/s
-    #[arg(long, value_name = "M_PER_PX")]
-    pixel_scale: Option<f64>,
-    /// distance [m] between consecutive ROIs (repeat once per pair); overrides --pixel-scale
-    #[arg(long, value_name = "M")]
-    distance: Vec<f64>,
-    /// arrival time used for the time of flight: start, threshold, mid, end
-    #[arg(long, default_value = "start")]
-    pick: PickTime,
-    /// detection threshold in baseline standard deviations
-    #[arg(long, default_value_t = 5.0)]
-    k_sigma: f64,
-    /// frames the curve must stay above the threshold
-    #[arg(long, default_value_t = 3)]
-    persist: usize,
-    /// baseline = the first N frames (default: the pre-trigger frames, else the first 10 %)
-    #[arg(long, value_name = "N")]
-    baseline_frames: Option<usize>,
-    /// the intensity rises (default) or falls at the arrival
-    #[arg(long, value_parser = ["rise", "fall"], default_value = "rise")]
-    polarity: String,
-    /// frames to analyse, `START:END` (file indices, END exclusive)
-    #[arg(long, value_name = "A:B")]
-    frames: Option<String>,
-    /// skip the kymograph
-    #[arg(long)]
-    no_kymograph: bool,
-    /// skip the plots
-    #[arg(long)]
-    no_plots: bool,
-    #[command(flatten)]
-    open: OpenArgs,
-    #[command(flatten)]
-    out: OutArgs,
-}
-
-#[derive(clap::Args, Debug)]
-struct DiffArgs {
-    /// CINE file, TIFF, PNG, folder of images or glob pattern
-    file: PathBuf,
-    /// compare every frame with this reference frame instead of its predecessor
-    #[arg(long, value_name = "N")]
-    reference: Option<usize>,
-    /// consecutive differences |I(n) − I(n−STEP)|
-    #[arg(long, default_value_t = 1)]
-    step: usize,
-    /// frames to process, `START:END` (file indices, END exclusive)
-    #[arg(long, value_name = "A:B")]
-    frames: Option<String>,
-    /// contrast stretch: none, global[:PCT], frame[:PCT], gain:G
-    #[arg(long, default_value = "global:99.5")]
-    stretch: String,
-    /// write every K-th difference frame as PNG / animation frame
-    #[arg(long, default_value_t = 1)]
-    every: usize,
-    /// do not write the PNG sequence
-    #[arg(long)]
-    no_png: bool,
-    /// do not write the animated GIF
-    #[arg(long)]
-    no_gif: bool,
-    /// also write an animated PNG (APNG)
-    #[arg(long)]
-    apng: bool,
-    /// animation playback rate [frames/s]
-    #[arg(long, default_value_t = 10.0)]
-    fps: f64,
-    #[command(flatten)]
-    open: OpenArgs,
-    #[command(flatten)]
-    out: OutArgs,
-}
-
-#[derive(clap::Args, Debug)]
 struct BatchArgs {
     /// batch file (TOML) listing series, heights and recordings
     file: PathBuf,
@@ -227,8 +147,8 @@ struct SynthArgs {
 pub fn run(args: Args) -> Result<()> {
     match args.cmd {
         Sub::Info(a) => info(a),
-        Sub::Front(a) => front(a),
-        Sub::Diff(a) => diff_cmd(a),
+        Sub::Front(a) => front::front(a),
+        Sub::Diff(a) => difference::diff_cmd(a),
         Sub::Batch(a) => batch(a),
         Sub::Synth(a) => synth(a),
     }
@@ -396,267 +316,6 @@ fn info(a: InfoArgs) -> Result<()> {
         grainwave_io::json::write_pretty(&dir.file("summary.json"), &doc)?;
         dir.commit()?;
     }
-    Ok(())
-}
-
-fn front(a: FrontArgs) -> Result<()> {
-    let mut src = grainwave_video::open(&a.file, a.open.options())?;
-    let meta = src.meta().clone();
-    let mut rois: Vec<Roi> = a.roi.iter().map(|s| Roi::parse(s)).collect::<Result<_, _>>()?;
-    let mut scale = a.pixel_scale;
-    if let Some(f) = &a.roi_file {
-        let rf = RoiFile::read(f)?;
-        rois.extend(rf.rois);
-        scale = scale.or(rf.pixel_scale_m_per_px);
-    }
-    if rois.is_empty() {
-        return Err(miette!(
-            help = "e.g. --roi upper=strip:100 --roi lower=strip:400, or --roi-file rois.toml",
-            "no ROI given"
-        ));
-    }
-    let range = parse_range(a.frames.as_deref(), meta.frame_count)?;
-    let cfg = FrontConfig {
-        picker: PickerConfig {
-            k_sigma: a.k_sigma,
-            persist: a.persist,
-            polarity: if a.polarity == "fall" {
-                Polarity::Fall
-            } else {
-                Polarity::Rise
-            },
-            ..Default::default()
-        },
-        baseline: a.baseline_frames.map(BaselineSpec::First).unwrap_or_default(),
-        pick_time: a.pick,
-        pixel_scale_m_per_px: scale,
-        distances_m: a.distance.clone(),
-    };
-    cfg.picker.validate().map_err(|e| miette!("{e}"))?;
-    let path = in_outdir(&a.out, &a.file, "front", |dir| {
-        let pb = progress(range.len(), "ROI sums");
-        let opts = SumOptions {
-            range: Some(range.clone()),
-            kymograph: !a.no_kymograph,
-            ..Default::default()
-        };
-        let series = grainwave_video::roi::roi_sums(src.as_mut(), &rois, &opts, &mut |d, _| {
-            pb.set_position(d as u64)
-        })?;
-        pb.finish_and_clear();
-        let result = grainwave_video::front::analyse(&series, &cfg)?;
-        grainwave_video::report::roi_csv(&dir.file("roi.csv"), &series, meta.first_image_no)?;
-        grainwave_video::report::picks_csv(&dir.file("picks.csv"), &result)?;
-        if !a.no_plots {
-            grainwave_video::plots::roi_curves(dir.path(), &series, &result)?;
-            if let Some(k) = &series.kymograph {
-                grainwave_video::plots::kymograph(dir.path(), k, &series, &result)?;
-            }
-        }
-        let summary = serde_json::json!({
-            "command": "video front",
-            "input": a.file,
-            "meta": meta,
-            "frames": [range.start, range.end],
-            "rois": series.rois.iter().zip(&series.rects).map(|(r, p)| serde_json::json!({"name": r.name, "shape": r.shape, "pixels": p})).collect::<Vec<_>>(),
-            "picker": cfg.picker,
-            "result": result,
-            "kymograph": series.kymograph.as_ref().map(|k| serde_json::json!({"rows": k.rows, "columns": k.columns, "frames_per_column": k.bin})),
-            "provenance": Provenance::current(),
-        });
-        grainwave_io::json::write_pretty(&dir.file("summary.json"), &summary)?;
-        for arr in &result.arrivals {
-            match (&arr.pick, arr.start_s, arr.end_s) {
-                (Some(p), Some(s), Some(e)) => println!(
-                    "{:<14} start {:.3} µs  end {:.3} µs  (frames {:.2} → {:.2}, SNR {:.1})",
-                    arr.roi,
-                    s * 1e6,
-                    e * 1e6,
-                    arr.start_frame.unwrap_or(f64::NAN),
-                    arr.end_frame.unwrap_or(f64::NAN),
-                    p.snr
-                ),
-                (Some(p), _, _) => println!(
-                    "{:<14} frames {:.2} → {:.2} (SNR {:.1}; no frame times)",
-                    arr.roi,
-                    arr.start_frame.unwrap_or(f64::NAN),
-                    arr.end_frame.unwrap_or(f64::NAN),
-                    p.snr
-                ),
-                _ => eprintln!(
-                    "{:<14} no arrival: {}",
-                    arr.roi,
-                    arr.no_pick.as_deref().unwrap_or("")
-                ),
-            }
-        }
-        for l in &result.legs {
-            let tof = l
-                .tof_s
-                .map(|t| format!("{:.3} µs", t * 1e6))
-                .or(l.tof_frames.map(|f| format!("{f:.2} frames")))
-                .unwrap_or_else(|| "—".into());
-            let v = l
-                .speed_m_per_s
-                .map(|v| format!("{v:.3} m/s"))
-                .or(l
-                    .speed_px_per_s
-                    .map(|v| format!("{v:.1} px/s (give --pixel-scale or --distance for m/s)")))
-                .unwrap_or_else(|| "—".into());
-            println!("{} → {}: TOF {tof}, speed {v}", l.from, l.to);
-        }
-        Ok(())
-    })?;
-    println!("wrote {}", path.display());
-    Ok(())
-}
-
-fn diff_cmd(a: DiffArgs) -> Result<()> {
-    let mut src = grainwave_video::open(&a.file, a.open.options())?;
-    let meta = src.meta().clone();
-    let range = parse_range(a.frames.as_deref(), meta.frame_count)?;
-    let mode = match a.reference {
-        Some(r) => DiffMode::Reference { frame: r },
-        None => DiffMode::Consecutive { step: a.step },
-    };
-    let stretch = Stretch::parse(&a.stretch)?;
-    if a.every == 0 {
-        return Err(miette!("--every 0: it must be at least 1"));
-    }
-    let pairs = diff::pairs(mode, range.clone(), meta.frame_count)?;
-    if pairs.is_empty() {
-        return Err(miette!(
-            "no difference frames: the range {}..{} has no frame {} frames after its start",
-            range.start,
-            range.end,
-            a.step
-        ));
-    }
-    let (w, h) = (meta.width, meta.height);
-    let shown: Vec<usize> = (0..pairs.len()).step_by(a.every).collect();
-    let path = in_outdir(&a.out, &a.file, "diff", |dir| {
-        // pass 1 (global stretch): the histogram of all differences
-        let shift = meta.significant_bits.saturating_sub(8);
-        let top = if let Stretch::Global { percentile } = stretch {
-            let mut hist = vec![0u64; 65536];
-            let pb = progress(pairs.len(), "histogram");
-            diff::for_each_diff(src.as_mut(), &pairs, &mut |d| {
-                diff::histogram(&d.data, &mut hist);
-                pb.inc(1);
-                Ok(())
-            })?;
-            pb.finish_and_clear();
-            Some(diff::hist_percentile(&hist, percentile).max(1) as f64)
-        } else {
-            None
-        };
-        let png_dir = dir.file("diff");
-        if !a.no_png {
-            std::fs::create_dir_all(&png_dir).into_diagnostic()?;
-        }
-        let mut gif = if a.no_gif {
-            None
-        } else {
-            Some(grainwave_video::anim::GifAnimation::create(
-                &dir.file("diff.gif"),
-                w,
-                h,
-                a.fps,
-            )?)
-        };
-        let mut apng = if a.apng {
-            Some(grainwave_video::anim::ApngAnimation::create(
-                &dir.file("diff.apng"),
-                w,
-                h,
-                shown.len(),
-                a.fps,
-            )?)
-        } else {
-            None
-        };
-        let times: Vec<Option<f64>> = pairs.iter().map(|p| src.frame_time_s(p.0)).collect();
-        let mut rows = Vec::with_capacity(pairs.len());
-        let mut out8 = Vec::new();
-        let mut k = 0usize;
-        let mut hist = vec![0u64; 65536];
-        let pb = progress(pairs.len(), "difference frames");
-        diff::for_each_diff(src.as_mut(), &pairs, &mut |d| {
-            rows.push((d.frame, d.against, times[k], d.sum, d.max));
-            if k.is_multiple_of(a.every) {
-                let t = match stretch {
-                    Stretch::None => (1u32 << shift) as f64 * 255.0,
-                    Stretch::Gain { gain } => 255.0 / gain,
-                    Stretch::Global { .. } => top.unwrap_or(1.0),
-                    Stretch::PerFrame { percentile } => {
-                        hist.iter_mut().for_each(|v| *v = 0);
-                        diff::histogram(&d.data, &mut hist);
-                        diff::hist_percentile(&hist, percentile).max(1) as f64
-                    }
-                };
-                diff::to_u8(&d.data, t, &mut out8);
-                if !a.no_png {
-                    grainwave_video::images::write_png_gray(
-                        &png_dir.join(format!("diff_{:06}.png", d.frame)),
-                        w,
-                        h,
-                        &out8,
-                    )?;
-                }
-                if let Some(g) = gif.as_mut() {
-                    g.add(&out8)?;
-                }
-                if let Some(p) = apng.as_mut() {
-                    p.add(&out8)?;
-                }
-            }
-            k += 1;
-            pb.inc(1);
-            Ok(())
-        })?;
-        pb.finish_and_clear();
-        if let Some(g) = gif {
-            g.finish()?;
-        }
-        if let Some(p) = apng {
-            p.finish()?;
-        }
-        grainwave_video::report::diff_csv(&dir.file("diff.csv"), &rows)?;
-        let timed = rows.iter().all(|r| r.2.is_some());
-        let x: Vec<f64> = rows
-            .iter()
-            .map(|r| {
-                if timed {
-                    r.2.unwrap_or(0.0) * 1e3
-                } else {
-                    r.0 as f64
-                }
-            })
-            .collect();
-        let y: Vec<f64> = rows.iter().map(|r| r.3 as f64).collect();
-        grainwave_video::plots::diff_sums(
-            dir.path(),
-            &x,
-            if timed { "time from trigger [ms]" } else { "frame" },
-            &y,
-        )?;
-        let summary = serde_json::json!({
-            "command": "video diff",
-            "input": a.file,
-            "meta": meta,
-            "mode": mode,
-            "stretch": stretch,
-            "stretch_top": top,
-            "frames": [range.start, range.end],
-            "difference_frames": pairs.len(),
-            "written_frames": shown.len(),
-            "png": !a.no_png, "gif": !a.no_gif, "apng": a.apng, "fps": a.fps,
-            "provenance": Provenance::current(),
-        });
-        grainwave_io::json::write_pretty(&dir.file("summary.json"), &summary)?;
-        Ok(())
-    })?;
-    println!("wrote {} ({} difference frames)", path.display(), pairs.len());
     Ok(())
 }
 
