@@ -244,10 +244,40 @@ impl LogLineContact {
     }
 
     /// Elastic head-on collision at approach speed `v` [m/s] with effective mass `m_star`
-    /// [kg]: δ_max from U(δ_max) = ½m*v² (bisection on the monotone energy), F_max = P(δ_max)
+    /// [kg]: δ_max from U(δ_max) = ½m*v² ([`LogLineContact::max_overlap`]), F_max = P(δ_max)
     /// and t_c = 2∫₀^δmax dδ/√(v² − 2U(δ)/m*), integrated in s with δ = δ_max(1 − s²), which
     /// removes the turning point's singularity (composite Simpson, 2000 panels; ~1e-9).
     pub fn collision(&self, m_star: f64, v: f64) -> Result<Collision> {
+        let dm = self.max_overlap(m_star, v)?;
+        let fm = self.force(dm);
+        let f = |s: f64| {
+            if s == 0.0 {
+                // v² − 2U/m* ≈ 2F(δ_max)δ_max s²/m* near the turning point
+                2.0 * dm / (2.0 * fm * dm / m_star).sqrt()
+            } else {
+                let d = dm * (1.0 - s * s);
+                2.0 * dm * s
+                    / (v * v - 2.0 * self.elastic_energy(d) / m_star)
+                        .max(f64::MIN_POSITIVE)
+                        .sqrt()
+            }
+        };
+        let n = 4000;
+        let h = 1.0 / n as f64;
+        let mut sum = f(0.0) + f(1.0);
+        for k in 1..n {
+            sum += if k % 2 == 1 { 4.0 } else { 2.0 } * f(k as f64 * h);
+        }
+        Ok(Collision {
+            contact_time_s: 2.0 * sum * h / 3.0,
+            max_overlap_m: dm,
+            max_force_n: fm,
+        })
+    }
+
+    /// Largest overlap δ_max [m] of an elastic collision at approach speed `v` [m/s] with
+    /// effective mass `m_star` [kg]: U(δ_max) = ½m*v² (bisection on the monotone energy).
+    pub fn max_overlap(&self, m_star: f64, v: f64) -> Result<f64> {
         positive("m_star", m_star)?;
         positive("v", v)?;
         let e = 0.5 * m_star * v * v;
@@ -273,31 +303,7 @@ impl LogLineContact {
                 break;
             }
         }
-        let dm = 0.5 * (lo + hi);
-        let fm = self.force(dm);
-        let f = |s: f64| {
-            if s == 0.0 {
-                // v² − 2U/m* ≈ 2F(δ_max)δ_max s²/m* near the turning point
-                2.0 * dm / (2.0 * fm * dm / m_star).sqrt()
-            } else {
-                let d = dm * (1.0 - s * s);
-                2.0 * dm * s
-                    / (v * v - 2.0 * self.elastic_energy(d) / m_star)
-                        .max(f64::MIN_POSITIVE)
-                        .sqrt()
-            }
-        };
-        let n = 4000;
-        let h = 1.0 / n as f64;
-        let mut sum = f(0.0) + f(1.0);
-        for k in 1..n {
-            sum += if k % 2 == 1 { 4.0 } else { 2.0 } * f(k as f64 * h);
-        }
-        Ok(Collision {
-            contact_time_s: 2.0 * sum * h / 3.0,
-            max_overlap_m: dm,
-            max_force_n: fm,
-        })
+        Ok(0.5 * (lo + hi))
     }
 
     /// Overlap [m] above which the law is continued linearly (b = 4R_min/e²).

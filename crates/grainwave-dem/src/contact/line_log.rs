@@ -70,26 +70,7 @@ pub fn is_line_log(kind: u8) -> bool {
 /// t_c ≥ π√(m/k(δ_max)), with U(δ_max) = ½mv² (bisection). [`LogLineContact::collision`]
 /// gives the exact time.
 pub fn collision_time_bound(c: &LogLineContact, m: f64, v: f64) -> Option<f64> {
-    let e = 0.5 * m * v * v;
-    if !(e > 0.0 && e.is_finite()) {
-        return None;
-    }
-    let mut hi = c.log_branch_limit();
-    while c.elastic_energy(hi) < e {
-        hi *= 2.0;
-        if !hi.is_finite() {
-            return None;
-        }
-    }
-    let mut lo = 0.0;
-    while hi - lo > 1e-9 * hi {
-        let mid = 0.5 * (lo + hi);
-        if c.elastic_energy(mid) < e {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    let k = c.stiffness(hi);
+    let d = c.max_overlap(m, v).ok()?;
+    let k = c.stiffness(d);
     (k > 0.0 && k.is_finite()).then(|| std::f64::consts::PI * (m / k).sqrt())
 }
