@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
 # The test command (README, .ci/run): the Rust tests of the whole workspace, then the Python
-# bindings: a virtual environment (.venv, or $GRAINWAVE_VENV) with maturin, pytest, numpy,
-# scipy, obspy and pims from the package index, the extension built into it
-# (`maturin develop`, dev profile: deps optimised, about a minute), and pytest python/tests.
+# bindings: a virtual environment (.venv, or $GRAINWAVE_VENV) with pytest, numpy, scipy,
+# obspy and pims from the package index, the extension (the workspace's release build of
+# crates/grainwave-py, copied into python/grainwave/) and pytest python/tests.
+#
+# Everything is built with the release profile, once: the tests (`cargo test --release`),
+# the `grainwave` binary they run (target/release/grainwave) and the extension share the
+# compiled crates, so `cargo build --release --workspace` afterwards only links.
 #
 #   scripts/test.sh              # everything
-#   scripts/test.sh --rust       # only cargo test --workspace --locked
+#   scripts/test.sh --rust       # only cargo test --workspace --locked --release
 #   scripts/test.sh --python     # only the Python part
 #
 # Without python3 the Python part is skipped with a warning, unless GRAINWAVE_REQUIRE_PYTHON=1
@@ -20,8 +24,8 @@ case "$what" in
 esac
 
 if [ "$what" != --python ]; then
-  echo "== cargo test --workspace --locked"
-  cargo test --workspace --locked
+  echo "== cargo test --workspace --locked --release"
+  cargo test --workspace --locked --release
 fi
 [ "$what" = --rust ] && exit 0
 
@@ -35,6 +39,11 @@ if ! command -v "$PY" >/dev/null 2>&1; then
   echo "warning: $PY not found: the Python tests were NOT run (set PYTHON=/path/to/python3)" >&2
   exit 0
 fi
+# The extension and the CLI binary from the workspace build that `cargo test --workspace
+# --release` compiled for (same crates, same features: only the links are new; `maturin
+# develop` would select grainwave-py alone and compile everything again). Built before the
+# virtual environment is active: pyo3's build script reruns when VIRTUAL_ENV changes.
+cargo build --release --workspace --locked
 VENV="${GRAINWAVE_VENV:-.venv}"
 if [ ! -x "$VENV/bin/python" ]; then
   "$PY" -m venv "$VENV" || {
@@ -45,13 +54,11 @@ fi
 export VIRTUAL_ENV="$PWD/$VENV"
 export PATH="$VIRTUAL_ENV/bin:$PATH"
 if ! python -m pip install --quiet --disable-pip-version-check \
-  "maturin>=1.16,<2" pytest numpy scipy obspy pims; then
-  echo "error: pip could not install maturin/pytest/numpy/scipy/obspy/pims (network? proxy?): the Python tests did not run" >&2
+  pytest numpy scipy obspy pims; then
+  echo "error: pip could not install pytest/numpy/scipy/obspy/pims (network? proxy?): the Python tests did not run" >&2
   exit 1
 fi
-(cd python && maturin develop --locked --quiet)
-# the CLI round-trip tests compare with the command line: cargo test built it
-if [ ! -x target/debug/grainwave ]; then
-  cargo build -p grainwave --locked
-fi
-GRAINWAVE_BIN="$PWD/target/debug/grainwave" python -m pytest -p no:cacheprovider -q python/tests
+# The extension goes beside the package in python/grainwave/, as `maturin develop` puts it.
+cp target/release/lib_grainwave.so python/grainwave/_grainwave.abi3.so
+export PYTHONPATH="$PWD/python${PYTHONPATH:+:$PYTHONPATH}"
+GRAINWAVE_BIN="$PWD/target/release/grainwave" python -m pytest -p no:cacheprovider -q python/tests

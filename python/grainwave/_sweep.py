@@ -8,7 +8,8 @@ from ._grainwave import sweep_rows
 
 class SweepResult(list):
     """The variants of a sweep, in grid order: a list of dicts with ``index``, ``sets`` (the
-    swept ``{key: value}``), ``status`` (``"ok"`` or ``"failed"``), ``error``, ``summary``
+    swept ``{key: value}``), ``status`` (``"ok"``; ``"incomplete"`` when it ran but the wave
+    was not measured, with ``error`` saying why; ``"failed"``), ``error``, ``summary``
     (the run's summary dict, or None) and ``arrival_s`` (arrival time of each bead [s], NaN
     where the wave did not arrive; chains only). :meth:`table` gives columns as arrays."""
 

@@ -19,11 +19,22 @@ where
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),
     };
-    let mut tmp = tempfile::Builder::new()
+    let tmp = tempfile::Builder::new()
         .prefix(".grainwave-")
         .suffix(".tmp")
         .tempfile_in(dir)
         .map_err(|e| IoError::write(path, e))?;
+    let tmp_path = tmp.path().to_path_buf();
+    crate::cleanup::register(&tmp_path);
+    let result = fill_and_persist(tmp, path, fill);
+    crate::cleanup::unregister(&tmp_path);
+    result
+}
+
+fn fill_and_persist<F>(mut tmp: tempfile::NamedTempFile, path: &Path, fill: F) -> Result<(), IoError>
+where
+    F: FnOnce(&mut BufWriter<&mut std::fs::File>) -> std::io::Result<()>,
+{
     {
         let mut w = BufWriter::new(tmp.as_file_mut());
         fill(&mut w).map_err(|e| IoError::write(path, e))?;

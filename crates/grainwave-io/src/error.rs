@@ -37,6 +37,20 @@ pub enum IoError {
         /// the folder
         path: PathBuf,
     },
+    /// `--overwrite` was given for something grainwave did not write.
+    #[error("will not replace `{}`: {why}", path.display())]
+    #[diagnostic(
+        code(grainwave::io::not_replaceable),
+        help(
+            "--overwrite replaces only a folder that grainwave wrote (with summary.json or failure.txt) or an empty one: choose another --out, or move it away yourself"
+        )
+    )]
+    NotReplaceable {
+        /// the file or folder
+        path: PathBuf,
+        /// why it is not grainwave's
+        why: String,
+    },
     /// A file's content is not what its format requires.
     #[error("`{}`: {message}", path.display())]
     #[diagnostic(code(grainwave::io::format))]

@@ -2,6 +2,7 @@
 //!
 //! - [`atomic`]: write a file through a temporary and a rename, so a reader never sees it half-written.
 //! - [`outdir`]: run folders that appear whole, or with a `failure.txt`, never half-written.
+//! - [`cleanup`]: what an interrupted command removes (staging folders, temporaries).
 //! - [`provenance`]: version, git commit and host recorded in every summary.
 //! - [`json`]: atomic pretty JSON.
 //! - [`benchfile`]: the benchmark packing format (spheres in a cube), as in `../shared/bench/packing/`.
@@ -15,6 +16,7 @@
 pub mod atomic;
 pub mod benchfile;
 pub mod checkpoint;
+pub mod cleanup;
 pub mod csv;
 pub mod error;
 pub mod json;

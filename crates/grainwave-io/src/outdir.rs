@@ -3,7 +3,11 @@
 //! Files are written into a hidden staging folder beside the target; [`OutDir::commit`]
 //! renames it into place (replacing an old folder only when overwriting was asked for).
 //! [`OutDir::fail`] writes `failure.txt` instead of a summary and moves the folder into
-//! place, so a failed run is never mistaken for a finished one.
+//! place, so a failed run is never mistaken for a finished one. A folder dropped without
+//! either (an error on the way, or Ctrl-C through [`crate::cleanup`]) is removed.
+//!
+//! `--overwrite` replaces only what grainwave wrote: a folder holding `summary.json` or
+//! `failure.txt` at its top, or an empty folder; never a file or another folder.
 use crate::IoError;
 use std::path::{Path, PathBuf};
 
@@ -13,16 +17,41 @@ pub struct OutDir {
     target: PathBuf,
     staging: PathBuf,
     overwrite: bool,
+    /// moved into place (committed or failed)
+    placed: bool,
+}
+
+/// Why `target` may not be replaced by `--overwrite`, if it may not: it is a file, or a
+/// folder without `summary.json` or `failure.txt` (not a folder grainwave wrote).
+pub fn not_replaceable(target: &Path) -> Option<String> {
+    let meta = std::fs::symlink_metadata(target).ok()?;
+    if !meta.is_dir() {
+        return Some("it is a file, not a folder grainwave wrote".to_string());
+    }
+    let ours = ["summary.json", "failure.txt"]
+        .iter()
+        .any(|f| target.join(f).is_file());
+    let empty = std::fs::read_dir(target).is_ok_and(|mut d| d.next().is_none());
+    (!ours && !empty)
+        .then(|| "it is a folder without summary.json or failure.txt, so not one grainwave wrote".to_string())
 }
 
 impl OutDir {
     /// Starts a run folder at `target`. Fails if `target` exists and `overwrite` is false,
     /// or if the parent folder cannot be written.
     pub fn create(target: &Path, overwrite: bool) -> Result<Self, IoError> {
-        if target.exists() && !overwrite {
-            return Err(IoError::Exists {
-                path: target.to_path_buf(),
-            });
+        if std::fs::symlink_metadata(target).is_ok() {
+            if !overwrite {
+                return Err(IoError::Exists {
+                    path: target.to_path_buf(),
+                });
+            }
+            if let Some(why) = not_replaceable(target) {
+                return Err(IoError::NotReplaceable {
+                    path: target.to_path_buf(),
+                    why,
+                });
+            }
         }
         let parent = match target.parent() {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
@@ -38,10 +67,12 @@ impl OutDir {
             std::fs::remove_dir_all(&staging).map_err(|e| IoError::write(&staging, e))?;
         }
         std::fs::create_dir(&staging).map_err(|e| IoError::write(&staging, e))?;
+        crate::cleanup::register(&staging);
         Ok(OutDir {
             target: target.to_path_buf(),
             staging,
             overwrite,
+            placed: false,
         })
     }
 
@@ -75,23 +106,36 @@ impl OutDir {
         self.move_into_place()
     }
 
-    fn move_into_place(self) -> Result<PathBuf, IoError> {
-        if self.target.exists() {
+    fn move_into_place(mut self) -> Result<PathBuf, IoError> {
+        if std::fs::symlink_metadata(&self.target).is_ok() {
             if !self.overwrite {
                 return Err(IoError::Exists {
                     path: self.target.clone(),
                 });
             }
-            let meta =
-                std::fs::symlink_metadata(&self.target).map_err(|e| IoError::write(&self.target, e))?;
-            if meta.is_dir() {
-                std::fs::remove_dir_all(&self.target).map_err(|e| IoError::write(&self.target, e))?;
-            } else {
-                std::fs::remove_file(&self.target).map_err(|e| IoError::write(&self.target, e))?;
+            // checked again: the target may have appeared while the command ran
+            if let Some(why) = not_replaceable(&self.target) {
+                return Err(IoError::NotReplaceable {
+                    path: self.target.clone(),
+                    why,
+                });
             }
+            std::fs::remove_dir_all(&self.target).map_err(|e| IoError::write(&self.target, e))?;
         }
         std::fs::rename(&self.staging, &self.target).map_err(|e| IoError::write(&self.target, e))?;
+        self.placed = true;
+        crate::cleanup::unregister(&self.staging);
         Ok(self.target.clone())
+    }
+}
+
+impl Drop for OutDir {
+    /// A folder neither committed nor failed (an error returned on the way) is removed.
+    fn drop(&mut self) {
+        if !self.placed {
+            let _ = std::fs::remove_dir_all(&self.staging);
+            crate::cleanup::unregister(&self.staging);
+        }
     }
 }
 
@@ -114,6 +158,52 @@ mod tests {
         d.commit().unwrap();
         assert!(t.join("other.txt").exists());
         assert!(!t.join("summary.json").exists());
+    }
+
+    #[test]
+    fn overwrite_replaces_only_folders_grainwave_wrote() {
+        let root = tempfile::tempdir().unwrap();
+        let file = root.path().join("notes.txt");
+        std::fs::write(&file, "a user's file").unwrap();
+        let e = OutDir::create(&file, true).unwrap_err();
+        assert!(matches!(e, IoError::NotReplaceable { .. }), "{e}");
+        assert_eq!(std::fs::read_to_string(&file).unwrap(), "a user's file");
+        let theirs = root.path().join("photos");
+        std::fs::create_dir(&theirs).unwrap();
+        std::fs::write(theirs.join("a.png"), "x").unwrap();
+        assert!(matches!(
+            OutDir::create(&theirs, true),
+            Err(IoError::NotReplaceable { .. })
+        ));
+        assert!(theirs.join("a.png").exists());
+        // an empty folder, and a folder with a summary, are replaced
+        let empty = root.path().join("empty");
+        std::fs::create_dir(&empty).unwrap();
+        OutDir::create(&empty, true).unwrap().commit().unwrap();
+        let ours = root.path().join("ours");
+        std::fs::create_dir(&ours).unwrap();
+        std::fs::write(ours.join("summary.json"), "{}").unwrap();
+        std::fs::write(ours.join("old.csv"), "x").unwrap();
+        OutDir::create(&ours, true).unwrap().commit().unwrap();
+        assert!(!ours.join("old.csv").exists());
+        // no staging folder is left anywhere
+        let left: Vec<_> = std::fs::read_dir(root.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+            .filter(|n| n.contains("partial"))
+            .collect();
+        assert!(left.is_empty(), "{left:?}");
+    }
+
+    #[test]
+    fn a_dropped_folder_leaves_nothing() {
+        let root = tempfile::tempdir().unwrap();
+        let d = OutDir::create(&root.path().join("run"), false).unwrap();
+        std::fs::write(d.file("half.csv"), "x").unwrap();
+        let staging = d.path().to_path_buf();
+        drop(d);
+        assert!(!staging.exists());
+        assert_eq!(std::fs::read_dir(root.path()).unwrap().count(), 0);
     }
 
     #[test]

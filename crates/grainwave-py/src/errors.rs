@@ -136,7 +136,7 @@ pub fn io(e: grainwave_io::IoError) -> PyErr {
             ),
             path.display().to_string(),
         )),
-        E::Format { .. } => PyValueError::new_err(message),
+        E::Format { .. } | E::NotReplaceable { .. } => PyValueError::new_err(message),
     }
 }
 

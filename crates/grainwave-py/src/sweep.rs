@@ -30,6 +30,25 @@ struct Variant {
     packing: Option<serde_json::Value>,
 }
 
+impl Variant {
+    fn summary_json(&self) -> Option<serde_json::Value> {
+        self.chain
+            .as_ref()
+            .and_then(|c| serde_json::to_value(&c.0).ok())
+            .or_else(|| self.packing.clone())
+    }
+}
+
+/// The row's status and error, as `grainwave sweep` gives them: "failed" with the error,
+/// "incomplete" with the summary's `wave.note`, or "ok".
+fn status_and_error(v: &Variant) -> (&'static str, Option<String>) {
+    match (&v.error, v.summary_json()) {
+        (Some(e), _) => ("failed", Some(e.clone())),
+        (None, Some(s)) => sweep::status_of(&s),
+        (None, None) => ("ok", None),
+    }
+}
+
 /// `KEY=VALUES` strings from a dict `{key: [values] | "lin:A:B:N" | "log:A:B:N" | "v1,v2"}`
 /// or a list of such strings.
 fn axis_strings(axes: &Bound<'_, PyAny>) -> PyResult<Vec<String>> {
@@ -246,17 +265,16 @@ pub fn sweep_rows<'py>(
     if let Some(target) = &out {
         let rows: Vec<Row> = results
             .iter()
-            .map(|v| Row {
-                index: v.index,
-                sets: v.sets.clone(),
-                status: if v.error.is_none() { "ok" } else { "failed" },
-                error: v.error.clone(),
-                summary: v
-                    .chain
-                    .as_ref()
-                    .and_then(|c| serde_json::to_value(&c.0).ok())
-                    .or_else(|| v.packing.clone()),
-                arrivals: v.chain.as_ref().map(|c| c.1.clone()).unwrap_or_default(),
+            .map(|v| {
+                let (status, error) = status_and_error(v);
+                Row {
+                    index: v.index,
+                    sets: v.sets.clone(),
+                    status,
+                    error,
+                    summary: v.summary_json(),
+                    arrivals: v.chain.as_ref().map(|c| c.1.clone()).unwrap_or_default(),
+                }
             })
             .collect();
         let d = OutDir::create(target, overwrite).map_err(errors::io)?;
@@ -309,8 +327,9 @@ pub fn sweep_rows<'py>(
             }
         }
         d.set_item("sets", sets)?;
-        d.set_item("status", if v.error.is_none() { "ok" } else { "failed" })?;
-        d.set_item("error", v.error.clone())?;
+        let (status, error) = status_and_error(v);
+        d.set_item("status", status)?;
+        d.set_item("error", error)?;
         match (&v.chain, &v.packing) {
             (Some((s, arr, _)), _) => {
                 d.set_item("summary", to_py(py, s)?)?;

@@ -1,6 +1,7 @@
 //! grainwave as a library: everything the `grainwave` command does, callable from Rust.
 //!
 //! - [`chain`]: plan, simulate and report a 1-D chain scenario (`grainwave run`).
+//! - [`memory`]: memory estimates before a run.
 //! - [`sweep`]: grids of scenario variants run in parallel (`grainwave sweep`).
 //! - [`spacetime`]: space–time maps and their 2-D Fourier transform (dispersion maps).
 
@@ -10,6 +11,7 @@
 pub mod bench;
 pub mod chain;
 pub mod error;
+pub mod memory;
 pub mod packing;
 pub mod spacetime;
 pub mod sweep;

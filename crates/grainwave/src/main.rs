@@ -44,7 +44,30 @@ enum Command {
     Photoelastic(cmd::photoelastic::Args),
 }
 
+/// Ctrl-C (and SIGTERM): remove the unfinished outputs (staging folders, temporary files)
+/// and exit with status 130, so that an interrupted command leaves nothing behind.
+fn on_interrupt() {
+    let removed = grainwave_io::cleanup::remove_all();
+    match removed.first() {
+        Some(first) if removed.len() == 1 => {
+            eprintln!(
+                "\ninterrupted: nothing written (removed the unfinished {})",
+                first.display()
+            )
+        }
+        Some(_) => eprintln!(
+            "\ninterrupted: nothing written (removed {} unfinished outputs)",
+            removed.len()
+        ),
+        None => eprintln!("\ninterrupted"),
+    }
+    std::process::exit(130);
+}
+
 fn main() -> miette::Result<()> {
+    if let Err(e) = ctrlc::set_handler(on_interrupt) {
+        eprintln!("warning: no Ctrl-C handler ({e}): an interrupted command may leave a .partial folder");
+    }
     let cli = Cli::parse();
     match cli.command {
         Command::Run(a) => cmd::run::run(a),

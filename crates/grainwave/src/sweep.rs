@@ -111,7 +111,8 @@ pub struct Row {
     pub index: usize,
     /// the `KEY=VALUE` of each swept key
     pub sets: Vec<String>,
-    /// "ok" or "failed"
+    /// "ok"; "incomplete" when it ran but its summary says so (the wave was not
+    /// measured: `error` holds the summary's `wave.note`); "failed" when it did not run
     pub status: &'static str,
     /// the error, if it failed
     pub error: Option<String>,
@@ -224,14 +225,17 @@ pub fn run(
             };
             done();
             match result {
-                Ok((s, arrivals)) => Row {
-                    index,
-                    sets,
-                    status: "ok",
-                    error: None,
-                    summary: Some(s),
-                    arrivals,
-                },
+                Ok((s, arrivals)) => {
+                    let (status, error) = status_of(&s);
+                    Row {
+                        index,
+                        sets,
+                        status,
+                        error,
+                        summary: Some(s),
+                        arrivals,
+                    }
+                }
                 Err(e) => Row {
                     index,
                     sets,
@@ -243,6 +247,21 @@ pub fn run(
             }
         })
         .collect()
+}
+
+/// The status of a variant that ran, from its summary: "ok", or "incomplete" with the
+/// reason (`wave.note`) when the summary's `status` is "incomplete".
+pub fn status_of(summary: &serde_json::Value) -> (&'static str, Option<String>) {
+    match summary.get("status").and_then(|s| s.as_str()) {
+        Some("incomplete") => {
+            let why = summary
+                .pointer("/wave/note")
+                .and_then(|n| n.as_str())
+                .unwrap_or("the wave was not measured");
+            ("incomplete", Some(why.to_string()))
+        }
+        _ => ("ok", None),
+    }
 }
 
 /// The value of a swept key in a row, as a number if it is one.
@@ -473,7 +492,13 @@ pub fn write(rows: &[Row], axes: &[Axis], plot: &SpeedPlot, dir: &Path) -> Resul
                     names.push(n);
                 }
             }
-            for name in names {
+            for (ti, name) in names.into_iter().enumerate() {
+                // each theory its own marker; alone, also its own colour (a group keeps its colour)
+                let (marker, colour) = if groups.len() > 1 {
+                    (Marker::cycle(groups.len() + ti), Color::cycle(gi))
+                } else {
+                    (Marker::cycle(1 + ti), Color::cycle(1 + ti))
+                };
                 let mut pts_t: Vec<(f64, f64)> = sel
                     .iter()
                     .filter_map(|r| {
@@ -496,8 +521,8 @@ pub fn write(rows: &[Row], axes: &[Axis], plot: &SpeedPlot, dir: &Path) -> Resul
                         Some(_) => format!("{label}: {what}"),
                         None => format!("theory: {what}"),
                     })
-                    .marker(Marker::Cross)
-                    .color(Color::cycle(gi))
+                    .marker(marker)
+                    .color(colour)
                     .with_line()
                     .dashed();
             }
@@ -536,7 +561,7 @@ pub fn write(rows: &[Row], axes: &[Axis], plot: &SpeedPlot, dir: &Path) -> Resul
                         ax.curve(move |v| (c + e * v.ln()).exp(), x0, x1)
                             .label(format!("reference slope {}", slope_label(e)))
                             .dashed()
-                            .color(Color::cycle(k + groups.len().max(3)));
+                            .color(Color::cycle(k + groups.len().max(3) + 3));
                     }
                 }
                 fits.push(PowerLaw {

@@ -54,6 +54,11 @@ fn check(schema: &Value, v: &Value, path: &str, errors: &mut Vec<String>) {
     {
         errors.push(format!("{path}: {v} != {c}"));
     }
+    if let Some(e) = schema.get("enum").and_then(|e| e.as_array())
+        && !e.contains(v)
+    {
+        errors.push(format!("{path}: {v} is not one of {e:?}"));
+    }
     if let (Some(req), Some(obj)) = (schema.get("required").and_then(|r| r.as_array()), v.as_object()) {
         for k in req {
             if !obj.contains_key(k.as_str().unwrap()) {

@@ -170,22 +170,24 @@ impl ListTracker {
             let q = a.q as usize;
             let (o, f) = (ov[q], force[q]);
             let e = &mut events[a.event as usize];
-            if a.f1.is_nan() {
-                // touched this step
-                a.f1 = f;
-                a.f2 = 0.0;
-                a.ov2 = self.ov1[q];
-                k += 1;
-                continue;
-            }
             let o1 = self.ov1[q];
-            if o1 >= a.ov2 && o1 >= o && o1 >= e.max_overlap_m * (1.0 - 1e-12) {
-                let (_, peak) = parabolic_peak(t0, dt, a.ov2, o1, o);
-                e.max_overlap_m = e.max_overlap_m.max(peak);
-            }
-            if a.f1 >= a.f2 && a.f1 >= f && a.f1 >= e.max_force_n * (1.0 - 1e-12) && o > 0.0 {
-                let (_, peak) = parabolic_peak(t0, dt, a.f2, a.f1, f);
-                e.max_force_n = e.max_force_n.max(peak);
+            if a.f1.is_nan() {
+                // touched (or, at the start, found closed) last time: the history holds
+                // one sample, the one `start` recorded; this is the second, so no vertex yet
+                a.f2 = e.max_force_n;
+                a.ov2 = o1;
+            } else {
+                // vertex of the parabola through the last three samples
+                if o1 >= a.ov2 && o1 >= o && o1 >= e.max_overlap_m * (1.0 - 1e-12) {
+                    let (_, peak) = parabolic_peak(t0, dt, a.ov2, o1, o);
+                    e.max_overlap_m = e.max_overlap_m.max(peak);
+                }
+                if a.f1 >= a.f2 && a.f1 >= f && a.f1 >= e.max_force_n * (1.0 - 1e-12) && o > 0.0 {
+                    let (_, peak) = parabolic_peak(t0, dt, a.f2, a.f1, f);
+                    e.max_force_n = e.max_force_n.max(peak);
+                }
+                a.ov2 = o1;
+                a.f2 = a.f1;
             }
             e.max_overlap_m = e.max_overlap_m.max(o);
             e.max_force_n = e.max_force_n.max(f);
@@ -195,8 +197,6 @@ impl ListTracker {
                 self.active.swap_remove(k);
                 continue;
             }
-            a.ov2 = o1;
-            a.f2 = a.f1;
             a.f1 = f;
             k += 1;
         }

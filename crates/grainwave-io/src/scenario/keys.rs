@@ -269,7 +269,7 @@ pub const KEYS: &[KeyDoc] = &[
         "output.vtk",
         "—",
         "true",
-        "Write ParaView frames (`frames.pvd` + `vtk/frame_NNNNN.vtp`)."
+        "Write ParaView frames (`vtk/frame.pvd` + `vtk/frame_NNNNNN.vtp`, six digits)."
     ),
     k!(
         "output.vtk_frames",

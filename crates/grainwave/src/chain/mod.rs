@@ -114,6 +114,19 @@ pub fn plan(loaded: &Loaded, opts: &Options) -> Result<Plan, RunError> {
             (dt, false)
         }
     };
+    if !(dt_s.is_finite() && dt_s > 0.0) {
+        return Err(loaded
+            .error_at(
+                "simulation.timestep",
+                format!(
+                    "the automatic time step came out as {dt_s:e} s (shortest contact time {shortest:e} s): \
+                     the excitation speed ({:e} m/s) or the material (material.young_modulus, density) is \
+                     outside what the contact law can resolve in f64; give physical values, or a timestep in s",
+                    spec.excitation.speed()
+                ),
+            )
+            .into());
+    }
     let n = spec.count();
     let duration_s = match s.simulation.duration.value() {
         Some(t) => t,
@@ -131,19 +144,54 @@ pub fn plan(loaded: &Loaded, opts: &Options) -> Result<Plan, RunError> {
             1.3 * length / v + 2.0 * shortest
         }
     };
-    let steps = (duration_s / dt_s).ceil().max(1.0) as u64;
-    if steps > 2_000_000_000 {
+    let steps_f = (duration_s / dt_s).ceil().max(1.0);
+    if !(steps_f <= 2e9) {
+        let why = if s.simulation.duration.value().is_none() {
+            " (the automatic duration: the theoretical wave crosses the chain slowly)"
+        } else {
+            ""
+        };
         return Err(loaded
             .error_at(
                 "simulation.duration",
-                format!("{steps} steps of {dt_s:e} s: too many; shorten the run or enlarge the step"),
+                format!(
+                    "{duration_s:.4e} s{why} in steps of {dt_s:.4e} s is {steps_f:.3e} steps, more than the 2e9 a run may take: \
+                     shorten simulation.duration, enlarge the step (simulation.timestep, or a smaller \
+                     simulation.timestep_divisor), or check striker.velocity and the material"
+                ),
             )
             .into());
     }
+    let steps = steps_f as u64;
     let sample_every = match s.output.interval.value() {
         Some(dt) => ((dt / dt_s).round() as u64).max(1),
         None => (steps / s.output.frames as u64).max(1),
     };
+    if let Some(bad) = s
+        .output
+        .profiles
+        .value()
+        .and_then(|l| l.into_iter().find(|&i| i >= n))
+    {
+        return Err(loaded
+            .error_at(
+                "output.profiles",
+                format!(
+                    "bead {bad} does not exist: the chain has {n} beads, indices 0 to {}",
+                    n - 1
+                ),
+            )
+            .into());
+    }
+    let frames = steps / sample_every + 1;
+    memory_estimate(n, frames)
+        .check(
+            crate::memory::available_bytes(),
+            &format!(
+                "lower output.frames (now {frames} samples) or raise output.interval, or lower chain.count ({n})"
+            ),
+        )
+        .map_err(|m| loaded.error_at("output.frames", m))?;
     let window = match s.measure.window.value() {
         Some([a, b]) => (a, b),
         None => {
@@ -171,6 +219,17 @@ pub fn plan(loaded: &Loaded, opts: &Options) -> Result<Plan, RunError> {
         timescales,
         warnings,
     })
+}
+
+/// Peak memory of a chain run of `n` beads sampled at `frames` times, an upper estimate:
+/// the engine, the per-bead measures and the outputs, 1 KiB a bead (peak RSS measured with
+/// `/usr/bin/time -v`: 252 MB for 200,000 beads and 21 frames, i.e. about 760 B a bead
+/// beside the series), and the time series of position, velocity and force (3 × 8 B a
+/// bead and frame).
+pub fn memory_estimate(n: usize, frames: u64) -> crate::memory::Estimate {
+    crate::memory::Estimate::default()
+        .with("engine and measures", 1024.0 * n as f64)
+        .with("time series", 24.0 * n as f64 * frames as f64)
 }
 
 /// Collision and static time scales of a chain.

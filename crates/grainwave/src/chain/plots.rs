@@ -221,13 +221,13 @@ fn energy(o: &Outcome, dir: &Path) -> Result<(), RunError> {
     let t = ms(&e.time_s);
     let e0 = o.system.ledger().initial_j;
     let total: Vec<f64> = (0..t.len()).map(|k| e.kinetic_j[k] + e.elastic_j[k]).collect();
+    // zero errors (the first sample, exact steps) have no place on a log axis: they are
+    // left out (NaN: a gap) rather than clamped to a tiny floor that would stretch the axis
     let err: Vec<f64> = (0..t.len())
-        .map(|k| {
-            (total[k] - e0 - e.work_in_j[k] + e.dissipated_j[k])
-                .abs()
-                .max(1e-300)
-        })
+        .map(|k| (total[k] - e0 - e.work_in_j[k] + e.dissipated_j[k]).abs())
+        .map(|x| if x > 0.0 { x } else { f64::NAN })
         .collect();
+    let any_error = err.iter().any(|x| x.is_finite());
     let mut fig = Figure::grid(2, 1);
     {
         let ax = fig.panel(0, 0);
@@ -244,8 +244,13 @@ fn energy(o: &Outcome, dir: &Path) -> Result<(), RunError> {
     }
     {
         let ax = fig.panel(1, 0);
-        ax.x_label("time [ms]").y_label("|E − E₀ − W + D| [J]").y_log();
-        ax.line(&t, &err).label("energy error");
+        ax.x_label("time [ms]").y_label("|E − E₀ − W + D| [J]");
+        if any_error {
+            ax.y_log();
+            ax.line(&t, &err).label("energy error");
+        } else {
+            ax.line(&t, &vec![0.0; t.len()]).label("energy error (exactly 0)");
+        }
     }
     fig.save(dir, "energy")?;
     Ok(())

@@ -99,7 +99,9 @@ pub struct TimestepCheck {
 /// The whole summary.
 #[derive(Debug, Clone, Serialize)]
 pub struct Summary {
-    /// "ok"
+    /// "ok", or "incomplete" when the wave was not measured (`wave.note` says why: it did
+    /// not cross the window within the run, or no clear front); a failed run writes
+    /// `failure.txt` instead
     pub status: &'static str,
     /// grainwave version
     pub version: String,
@@ -319,7 +321,11 @@ pub fn build(o: &Outcome) -> Summary {
     let prov = Provenance::current();
     let n = sys.particles.len();
     Summary {
-        status: "ok",
+        status: if speed_m_per_s.is_some() {
+            "ok"
+        } else {
+            "incomplete"
+        },
         version: prov.version.clone(),
         git_commit: prov.git_commit.clone(),
         description: describe(o),

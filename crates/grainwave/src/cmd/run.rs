@@ -305,7 +305,8 @@ pub fn print_summary(s: &Summary, path: &std::path::Path) {
             );
         }
         None => println!(
-            "  wave speed: not measured ({})",
+            "  status: {}: the wave speed was not measured ({})",
+            s.status,
             s.wave.note.as_deref().unwrap_or("no front")
         ),
     }

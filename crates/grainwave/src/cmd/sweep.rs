@@ -130,9 +130,10 @@ pub fn run(args: Args) -> miette::Result<()> {
             let v = r.number("wave.speed_m_per_s");
             match (&r.error, v) {
                 (Some(e), _) => println!(
-                    "  {:>4}  {:<40}  FAILED: {}",
+                    "  {:>4}  {:<40}  {}: {}",
                     r.index,
                     r.sets.join(" "),
+                    r.status.to_uppercase(),
                     e.lines().next().unwrap_or("")
                 ),
                 (None, Some(v)) => println!("  {:>4}  {:<40}  V = {v:.5} m/s", r.index, r.sets.join(" ")),
@@ -141,7 +142,7 @@ pub fn run(args: Args) -> miette::Result<()> {
         }
         println!("  output: {}", path.display());
     }
-    let failed = rows.iter().filter(|r| r.status != "ok").count();
+    let failed = rows.iter().filter(|r| r.status == "failed").count();
     if failed == rows.len() {
         miette::bail!("every variant failed; see {}", path.join("sweep.csv").display());
     }

@@ -30,9 +30,19 @@ pub struct FrontSummary {
     pub decay_length_m: Option<f64>,
     /// exponent b of A ∝ d^b
     pub decay_exponent: Option<f64>,
+    /// slabs whose first peak is left out because the record ends less than one rise
+    /// time (the window's median of peak − arrival) after their arrival: the peak seen
+    /// there is where the record stops, not the front's
+    pub slabs_peak_truncated: usize,
     /// why a speed is missing
     #[serde(skip_serializing_if = "Option::is_none")]
     pub note: Option<String>,
+    /// the fitted line, distance = slope·t + intercept [m/s, m] (for the plot)
+    #[serde(skip)]
+    pub fit_line: Option<(f64, f64)>,
+    /// per slab: its first peak was left out (see `slabs_peak_truncated`)
+    #[serde(skip)]
+    pub peak_truncated: Vec<bool>,
     /// the theory beside the measured speed ("rankine_hugoniot": the packing's own
     /// stress–strain curve, `[front] stress_strain`)
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -79,6 +89,30 @@ impl FrontSummary {
     }
 }
 
+/// Per slab: whether its first peak is cut by the end of the record at `t_end` [s], i.e.
+/// its arrival comes less than one rise time before the end. The rise time is the median
+/// of peak − arrival over the slabs with both; a slab that arrives later cannot show its
+/// real first peak (the signal is still rising, or noise, when the record stops).
+fn truncated_peaks(a: &slabs::SlabArrivals, t_end: f64) -> Vec<bool> {
+    let mut rise: Vec<f64> = a
+        .arrival_s
+        .iter()
+        .zip(&a.peak_s)
+        .filter_map(|(ta, tp)| Some(tp.as_ref()? - ta.as_ref()?))
+        .filter(|r| r.is_finite() && *r >= 0.0)
+        .collect();
+    if rise.is_empty() {
+        return vec![false; a.arrival_s.len()];
+    }
+    rise.sort_by(f64::total_cmp);
+    let median = rise[rise.len() / 2];
+    a.arrival_s
+        .iter()
+        .zip(&a.peak_s)
+        .map(|(ta, tp)| matches!((ta, tp), (Some(ta), Some(_)) if ta + median > t_end))
+        .collect()
+}
+
 /// Analyses the slabs; `excitation_speed` [m/s] sets the speed threshold.
 pub fn front_summary<const D: usize>(
     l: &Loaded,
@@ -98,11 +132,18 @@ pub fn front_summary<const D: usize>(
         SlabQuantity::Speed => f.threshold * excitation_speed,
         SlabQuantity::Stress => f.threshold * max_change,
     };
-    let a = slabs::analyse(
+    let mut a = slabs::analyse(
         slabs,
         threshold.max(f64::MIN_POSITIVE),
         grainwave_dem::measure::arrivals::PEAK_DROP,
     );
+    let peak_truncated = truncated_peaks(&a, slabs.time_s.last().copied().unwrap_or(0.0));
+    for (k, &cut) in peak_truncated.iter().enumerate() {
+        if cut {
+            a.peak_s[k] = None;
+            a.peak_value[k] = None;
+        }
+    }
     let window = f.window.unwrap_or([f64::NEG_INFINITY, f64::INFINITY]);
     let inw: Vec<usize> = (0..a.distance_m.len())
         .filter(|&k| a.distance_m[k] >= window[0] && a.distance_m[k] < window[1])
@@ -125,14 +166,21 @@ pub fn front_summary<const D: usize>(
     };
     // a front is a straight line in the (t, d) plane: a positive slope known to 20 %
     let clean = |f: &fit::LineFit| f.slope > 0.0 && f.slope_stderr < 0.2 * f.slope && f.r2 > 0.8;
-    let (speed, stderr, method, note) = match (peak_fit_used, arr_fit_used) {
+    let (speed, stderr, method, note, fit_line) = match (peak_fit_used, arr_fit_used) {
         _ if excitation_speed == 0.0 && slabs.spec.quantity == SlabQuantity::Speed => (
             None,
             None,
             None,
             Some("no excitation speed to set the arrival threshold from".to_string()),
+            None,
         ),
-        (Some(p), _) if clean(&p) => (Some(p.slope), Some(p.slope_stderr), Some("peak"), None),
+        (Some(p), _) if clean(&p) => (
+            Some(p.slope),
+            Some(p.slope_stderr),
+            Some("peak"),
+            None,
+            Some((p.slope, p.intercept)),
+        ),
         (_, Some(q)) if clean(&q) => (
             Some(q.slope),
             Some(q.slope_stderr),
@@ -140,6 +188,7 @@ pub fn front_summary<const D: usize>(
             (f.method == FrontMethod::Auto).then(|| {
                 "the front has no clear peaks (their times do not line up with distance): speed from threshold arrivals".to_string()
             }),
+            Some((q.slope, q.intercept)),
         ),
         _ => (
             None,
@@ -149,6 +198,7 @@ pub fn front_summary<const D: usize>(
                 "no clear front: {arrived} of {} slabs in the window saw the signal exceed the threshold {threshold:.3e}",
                 inw.len()
             )),
+            None,
         ),
     };
     let amps: Vec<(f64, f64)> = inw
@@ -184,6 +234,9 @@ pub fn front_summary<const D: usize>(
             ],
             slabs_arrived: arrived,
             slabs_in_window: inw.len(),
+            slabs_peak_truncated: peak_truncated.iter().filter(|&&c| c).count(),
+            fit_line,
+            peak_truncated,
             decay_length_m,
             theory: None,
             theory_speed_m_per_s: None,

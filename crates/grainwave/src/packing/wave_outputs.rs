@@ -218,12 +218,29 @@ pub fn write_outputs<const D: usize>(
             ax.scatter(&a.distance_m, &ms(&a.arrival_s))
                 .label("arrival (threshold)");
             ax.scatter(&a.distance_m, &ms(&a.peak_s)).label("first peak");
-            if let Some(v) = fs.speed_m_per_s {
-                ax.text_axes(
-                    0.05,
-                    0.9,
-                    format!("front speed {v:.4} m/s ({})", fs.speed_method.unwrap_or("")),
-                );
+            if fs.slabs_peak_truncated > 0 {
+                // where the record ends within a rise time of the arrival: no real peak
+                let t_end = slabs.time_s[nt - 1] * 1e3;
+                let (dx, ty): (Vec<f64>, Vec<f64>) = (0..ns)
+                    .filter(|&k| fs.peak_truncated.get(k).copied().unwrap_or(false))
+                    .map(|k| (a.distance_m[k], t_end))
+                    .unzip();
+                ax.scatter(&dx, &ty)
+                    .label("record ends before the peak (not used)")
+                    .marker(grainwave_io::plot::Marker::Cross);
+            }
+            let [w0, w1] = fs.window_m;
+            if w1 > w0 {
+                ax.vspan(w0, w1).label("fit window");
+            }
+            if let (Some(v), Some((slope, intercept))) = (fs.speed_m_per_s, fs.fit_line) {
+                // distance = slope·t + intercept, drawn as t(d) over the fit window
+                ax.line(
+                    &[w0, w1],
+                    &[(w0 - intercept) / slope * 1e3, (w1 - intercept) / slope * 1e3],
+                )
+                .label(format!("fit ({}): V = {v:.4} m/s", fs.speed_method.unwrap_or("")))
+                .dashed();
             }
             fig.save(dir, "front_arrivals")?;
             let amp: Vec<f64> = a.peak_value.iter().map(|v| v.unwrap_or(f64::NAN)).collect();
