@@ -123,15 +123,42 @@ pub fn plan<const D: usize>(loaded: &Loaded, opts: &Options) -> Result<Plan<D>, 
             "a 2-D/3-D run needs a duration in s (\"auto\" applies to chains)",
         )
     })?;
-    let steps = (duration_s / dt_s).ceil().max(1.0) as u64;
-    if steps > 4_000_000_000 {
+    if !(dt_s.is_finite() && dt_s > 0.0) {
         return Err(loaded
             .error_at(
-                "simulation.duration",
-                format!("{steps} steps of {dt_s:e} s: too many"),
+                "simulation.timestep",
+                format!(
+                    "the time step came out as {dt_s:e} s: the excitation speed ({v_char:e} m/s) or the \
+                     materials are outside what the contact laws can resolve in f64; give physical values, \
+                     or a timestep in s"
+                ),
             )
             .into());
     }
+    let steps_f = (duration_s / dt_s).ceil().max(1.0);
+    if !(steps_f <= 4e9) {
+        return Err(loaded
+            .error_at(
+                "simulation.duration",
+                format!(
+                    "{duration_s:.4e} s in steps of {dt_s:.4e} s is {steps_f:.3e} steps, more than the 4e9 a run \
+                     may take: shorten simulation.duration or enlarge simulation.timestep"
+                ),
+            )
+            .into());
+    }
+    let steps = steps_f as u64;
+    // the engine, its neighbour lists and contact histories, and the measures: an upper
+    // estimate of 1 KiB a particle (`grainwave bench packing` measures 334–348 B a
+    // frictionless sphere, docs/performance.md); frames and records are streamed to disk
+    let n = sys.particles.len();
+    crate::memory::Estimate::default()
+        .with("engine and measures", 1024.0 * n as f64)
+        .check(
+            crate::memory::available_bytes(),
+            &format!("the packing has {n} particles: use a smaller one"),
+        )
+        .map_err(|m| loaded.error_at("particles", m))?;
     let sample_every = match s.output.interval.value() {
         Some(dt) => ((dt / dt_s).round() as u64).max(1),
         None => (steps / s.output.frames as u64).max(1),
