@@ -158,7 +158,8 @@ def test_missing_files_and_folders_raise_os_errors(tmp_path):
 def test_unstable_run_raises_simulation_error_and_writes_failure(tmp_path):
     sc = grainwave.Scenario(HERTZ, set={"simulation.timestep": 4e-4, "striker.velocity": 10})
     out = tmp_path / "unstable"
-    with pytest.raises(grainwave.SimulationError, match="unstable"):
+    # the striker moves 1.3 radii in the first step: stopped as a step too long for it
+    with pytest.raises(grainwave.SimulationError, match="particle 0 moved"):
         sc.run(progress=False, force=True, out=out)
     assert not (out / "summary.json").exists()
     assert (out / "failure.txt").exists()

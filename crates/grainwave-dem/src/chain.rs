@@ -144,12 +144,16 @@ impl ChainSpec {
                 ));
             }
             let rmin = self.radii[i].min(self.radii[i + 1]);
-            if -g >= rmin {
+            let limit = crate::system::MAX_INITIAL_OVERLAP;
+            if -g > limit * rmin {
                 return Err(DemError::invalid(
                     "chain.gap",
                     format!(
-                        "pair {i}: an overlap of {} m is at least a bead radius ({rmin} m)",
-                        -g
+                        "beads {i} and {}: an initial overlap of {:.4e} m is {:.3} of the smaller radius {rmin:.4e} m; \
+                         overlaps up to {limit} of a radius are accepted (give a smaller overlap, or a precompression force)",
+                        i + 1,
+                        -g,
+                        -g / rmin
                     ),
                 ));
             }
@@ -193,6 +197,14 @@ impl ChainSpec {
             ));
         }
         Ok(())
+    }
+
+    /// The longest automatic step at which the excitation (striker or piston) moves at most
+    /// [`crate::system::AUTO_STEP_TRAVEL`] of the smallest radius per step [s] (infinite
+    /// at rest): a fast striker shrinks the step instead of passing through the chain.
+    pub fn travel_step_s(&self) -> f64 {
+        let r_min = self.radii.iter().copied().fold(f64::INFINITY, f64::min);
+        crate::system::travel_step_s(r_min, self.excitation.speed())
     }
 
     /// True when the chain starts compressed (precompression or any overlap).

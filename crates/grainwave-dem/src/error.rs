@@ -26,6 +26,38 @@ pub enum DemError {
         /// what was detected
         reason: String,
     },
+    /// A particle moved so far in one step that its contacts were not resolved (it may
+    /// have passed through its neighbours unseen).
+    #[error(
+        "particle {id} moved {travel_m:.3e} m in step {step} (t = {time_s:.6e} s) at {speed_m_s:.3e} m/s: \
+         {fraction:.3} of its radius {radius_m:.3e} m, more than the {limit} a step may move it"
+    )]
+    #[diagnostic(
+        code(grainwave::dem::too_fast),
+        help(
+            "a particle that moves more than a tenth of its radius in one step can pass through its neighbours \
+             without a contact being seen: give a smaller simulation.timestep, or a lower speed (striker, piston, \
+             initial velocities); the automatic step keeps the excitation to a hundredth of the smallest radius per step"
+        )
+    )]
+    TooFast {
+        /// step at which it was detected
+        step: u64,
+        /// simulated time [s]
+        time_s: f64,
+        /// the particle's id
+        id: u32,
+        /// how far it moved in the step [m]
+        travel_m: f64,
+        /// its speed [m/s]
+        speed_m_s: f64,
+        /// its radius [m]
+        radius_m: f64,
+        /// travel / radius
+        fraction: f64,
+        /// the largest travel / radius allowed ([`crate::system::MAX_STEP_TRAVEL`])
+        limit: f64,
+    },
 }
 
 impl DemError {

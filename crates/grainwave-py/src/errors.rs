@@ -146,7 +146,7 @@ pub fn dem(e: grainwave_dem::DemError) -> PyErr {
     let help = e.help().map(|h| h.to_string());
     match e {
         grainwave_dem::DemError::Invalid { .. } => PyValueError::new_err(e.to_string()),
-        grainwave_dem::DemError::Unstable { .. } => {
+        grainwave_dem::DemError::Unstable { .. } | grainwave_dem::DemError::TooFast { .. } => {
             SimulationError::new_err(with_help(e.to_string(), help.as_deref()))
         }
     }

@@ -194,10 +194,15 @@ fn an_unstable_run_writes_failure_txt_and_no_summary() {
         "-q",
     ]);
     assert!(!o.status.success(), "{}", text(&o));
-    assert!(text(&o).contains("unstable"), "{}", text(&o));
+    // the striker moves 4 mm, 1.3 radii, in the first step: stopped there (it would pass
+    // through its neighbour unseen)
+    assert!(text(&o).contains("particle 0 moved"), "{}", text(&o));
     assert!(!out.join("summary.json").exists());
     let f = std::fs::read_to_string(out.join("failure.txt")).unwrap();
-    assert!(f.contains("step") && f.contains("smaller timestep"), "{f}");
+    assert!(
+        f.contains("step 1") && f.contains("smaller simulation.timestep"),
+        "{f}"
+    );
 }
 
 #[test]

@@ -6,6 +6,13 @@
 //! Relative velocity there: v_rel = (v_i − v_j) − (R_i' ω_i + R_j' ω_j) × n̂ (R' = R − δ/2);
 //! v_t = v_rel − (v_rel·n̂)n̂. The tangential force F_t acts on i, −F_t on j; torques
 //! τ_i = −R_i' n̂ × F_t and τ_j = −R_j' n̂ × F_t.
+//!
+//! Dissipation is booked per contact and step to the order of velocity Verlet: the
+//! non-conservative force G = F_t + (F_n − F_el)n̂ (tangential plus normal dashpot) does the
+//! work W = (Δt/2)(G_n + G_{n+1})·v_rel,n+½ on the bodies over the step (a trapezoid in the
+//! force with the mid-step velocity, the same sum Verlet's kinetic energy changes by), so the
+//! contact dissipates D = −W − ΔU_t (U_t the tangential spring's energy). Booking the power
+//! at the step's end instead (−G_{n+1}·v_rel,n+½ Δt) is a right-point rule, first order in Δt.
 use super::{ContactRecord, ForceTotals};
 use crate::contact::tangential::Rolling;
 use crate::contact::{LawKernel, PairKind};
@@ -14,14 +21,17 @@ use crate::particles::Rotation;
 use crate::simbox::min_image;
 use crate::{Particles, Wall};
 
-/// Tangential force history of one list of contacts: F_t (D components) and the contact
-/// radius a at the last step, aligned with the list.
+/// Tangential force history of one list of contacts: F_t (D components), the contact
+/// radius a and the non-conservative force G at the last step, aligned with the list.
 #[derive(Debug, Clone, Default)]
 pub struct History<const D: usize> {
     /// elastic tangential force on the first body [N]
     pub ft: Vec<[f64; D]>,
     /// contact radius (or overlap, for linear contacts) at the last step [m]
     pub a: Vec<f64>,
+    /// non-conservative force on the first body at the last step, G = F_t + (F_n − F_el)n̂
+    /// (for the trapezoid of its work over the next step) [N]
+    pub g: Vec<[f64; D]>,
 }
 
 impl<const D: usize> History<D> {
@@ -29,18 +39,24 @@ impl<const D: usize> History<D> {
     pub fn fit(&mut self, n: usize) {
         self.ft.resize(n, [0.0; D]);
         self.a.resize(n, 0.0);
+        self.g.resize(n, [0.0; D]);
     }
 
     /// Reorders after a neighbour-list rebuild: entry k takes old entry `map[k]` (zero if new).
     pub fn remap(&mut self, map: &[u32]) {
         let (ft, a) = (std::mem::take(&mut self.ft), std::mem::take(&mut self.a));
+        let g = std::mem::take(&mut self.g);
         self.ft = map
             .iter()
-            .map(|&m| if m == u32::MAX { [0.0; D] } else { ft[m as usize] })
+            .map(|&m| ft.get(m as usize).copied().unwrap_or([0.0; D]))
+            .collect();
+        self.g = map
+            .iter()
+            .map(|&m| g.get(m as usize).copied().unwrap_or([0.0; D]))
             .collect();
         self.a = map
             .iter()
-            .map(|&m| if m == u32::MAX { 0.0 } else { a[m as usize] })
+            .map(|&m| a.get(m as usize).copied().unwrap_or(0.0))
             .collect();
     }
 }
@@ -96,7 +112,7 @@ fn omega_of(r: &Rotation, i: usize) -> [f64; 3] {
 }
 
 /// The tangential part of one contact. Returns (total tangential force on body 1, elastic
-/// tangential energy, dissipated power).
+/// tangential energy now, elastic tangential energy at the last step).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 fn tangential<const D: usize>(
@@ -157,10 +173,22 @@ fn tangential<const D: usize>(
     } else {
         0.0
     };
-    // dissipation = power absorbed by the contact − change of its stored energy
-    let absorbed = -(0..D).map(|c| total[c] * vt[c]).sum::<f64>();
-    let dpow = absorbed - (u_new - u_old) / fr.dt;
-    (total, u_new, dpow)
+    (total, u_new, u_old)
+}
+
+/// Energy one contact dissipated over the step [J]: D = −(Δt/2)(G_old + G_new)·v_rel − ΔU_t
+/// (module docs), with v_rel the mid-step relative velocity at the contact point.
+#[inline(always)]
+fn step_dissipation<const D: usize>(
+    g_old: &[f64; D],
+    g_new: &[f64; D],
+    v_rel: &[f64; D],
+    u_new: f64,
+    u_old: f64,
+    dt: f64,
+) -> f64 {
+    let w: f64 = (0..D).map(|c| (g_old[c] + g_new[c]) * v_rel[c]).sum();
+    -0.5 * dt * w - (u_new - u_old)
 }
 
 /// Elastic energy of a stored tangential force [J] (released when the contact opens).
@@ -220,6 +248,7 @@ pub fn pair_forces_frictional<const D: usize, L: LawKernel, const DAMP: bool, co
     let rot = rot.as_mut().expect("rotation is enabled with friction");
     let mut energy = 0.0;
     let mut dpow = 0.0;
+    let mut step_j = 0.0;
     let mut max_ov: f64 = 0.0;
     for i in 0..n {
         let (a0, b0) = (list.start[i] as usize, list.start[i + 1] as usize);
@@ -235,12 +264,22 @@ pub fn pair_forces_frictional<const D: usize, L: LawKernel, const DAMP: bool, co
             let rs = list.radius_sum(q, i, j, radius);
             if r2 >= rs * rs {
                 if hist.a[q] > 0.0 {
+                    // opened during the step: the spring's energy is released, and G did
+                    // the first half of the trapezoid's work
                     let kind = if L::MIXED { list.kind[q] } else { L::KIND };
                     let kt = list.kt.get(q).copied().unwrap_or(0.0);
-                    dpow += stored_energy(&hist.ft[q], hist.a[q], kind, kt) / fr.dt;
+                    let u_old = stored_energy(&hist.ft[q], hist.a[q], kind, kt);
+                    let r = r2.sqrt();
+                    let nn: [f64; D] = std::array::from_fn(|c| d[c] / r);
+                    let (wi, wj) = (omega_of(rot, i), omega_of(rot, j));
+                    let w_sum: [f64; 3] = std::array::from_fn(|k| radius[i] * wi[k] + radius[j] * wj[k]);
+                    let wxn = omega_cross(w_sum, &nn);
+                    let v_rel: [f64; D] = std::array::from_fn(|c| vel[c][i] - vel[c][j] - wxn[c]);
+                    step_j += step_dissipation(&hist.g[q], &[0.0; D], &v_rel, 0.0, u_old, fr.dt);
                 }
                 hist.ft[q] = [0.0; D];
                 hist.a[q] = 0.0;
+                hist.g[q] = [0.0; D];
                 if RECORD {
                     rec.pair_overlap[q] = rs - r2.sqrt();
                     rec.pair_force[q] = 0.0;
@@ -267,12 +306,11 @@ pub fn pair_forces_frictional<const D: usize, L: LawKernel, const DAMP: bool, co
             let damp = if DAMP { list.damp[q] } else { 0.0 };
             if DAMP {
                 let ddot = -(0..D).map(|c| v_rel[c] * nn[c]).sum::<f64>();
-                let ft = (fel + damp * law.damping_scale(kind, delta) * ddot).max(0.0);
-                dpow += (ft - fel) * ddot;
-                fnt = ft;
+                fnt = (fel + damp * law.damping_scale(kind, delta) * ddot).max(0.0);
             }
             let damp_t = damp * law.damping_scale(kind, delta);
-            let (ftan, ut, dp) = tangential(
+            let g_old = hist.g[q];
+            let (ftan, ut, ut_old) = tangential(
                 &mut hist.ft[q],
                 &mut hist.a[q],
                 &nn,
@@ -284,8 +322,10 @@ pub fn pair_forces_frictional<const D: usize, L: LawKernel, const DAMP: bool, co
                 damp_t,
                 fr,
             );
+            let g_new: [f64; D] = std::array::from_fn(|c| ftan[c] + (fnt - fel) * nn[c]);
+            step_j += step_dissipation(&g_old, &g_new, &v_rel, ut, ut_old, fr.dt);
+            hist.g[q] = g_new;
             energy += u + ut;
-            dpow += dp;
             max_ov = max_ov.max(delta);
             if RECORD {
                 rec.pair_overlap[q] = delta;
@@ -318,6 +358,7 @@ pub fn pair_forces_frictional<const D: usize, L: LawKernel, const DAMP: bool, co
     }
     tot.elastic_energy_j += energy;
     tot.damping_power_w += dpow;
+    tot.dissipated_step_j += step_j;
     tot.max_overlap_m = tot.max_overlap_m.max(max_ov);
 }
 
@@ -368,13 +409,20 @@ pub fn wall_forces_frictional<const D: usize, L: LawKernel, const DAMP: bool, co
                 tot.escaped = Some((i, w));
             }
             let delta = radius[i] - dist;
+            // n̂ from the wall to the particle is −n (the outward normal points away)
+            let nn: [f64; D] = std::array::from_fn(|c| -nw[c]);
             if delta <= 0.0 {
                 if h.a[q] > 0.0 {
                     let kt = list.kt.get(q).copied().unwrap_or(0.0);
-                    tot.damping_power_w += stored_energy(&h.ft[q], h.a[q], list.kind[q], kt) / fr.dt;
+                    let u_old = stored_energy(&h.ft[q], h.a[q], list.kind[q], kt);
+                    let wi = omega_of(rot, i);
+                    let wxn = omega_cross(std::array::from_fn(|k| radius[i] * wi[k]), &nn);
+                    let v_rel: [f64; D] = std::array::from_fn(|c| vel[c][i] - vw[c] - wxn[c]);
+                    tot.dissipated_step_j += step_dissipation(&h.g[q], &[0.0; D], &v_rel, 0.0, u_old, fr.dt);
                 }
                 h.ft[q] = [0.0; D];
                 h.a[q] = 0.0;
+                h.g[q] = [0.0; D];
                 if RECORD {
                     rec.wall_overlap[w][q] = delta;
                     rec.wall_force[w][q] = 0.0;
@@ -382,8 +430,6 @@ pub fn wall_forces_frictional<const D: usize, L: LawKernel, const DAMP: bool, co
                 }
                 continue;
             }
-            // n̂ from the wall to the particle is −n (the outward normal points away)
-            let nn: [f64; D] = std::array::from_fn(|c| -nw[c]);
             let kind = list.kind[q];
             let (fel, u) = law.elastic_in(kind, list.k[q], delta, &list.line, q);
             let ri = radius[i] - 0.5 * delta;
@@ -394,11 +440,10 @@ pub fn wall_forces_frictional<const D: usize, L: LawKernel, const DAMP: bool, co
             let damp = if DAMP { list.damp[q] } else { 0.0 };
             if DAMP {
                 let ddot = -(0..D).map(|c| v_rel[c] * nn[c]).sum::<f64>();
-                let ft = (fel + damp * law.damping_scale(kind, delta) * ddot).max(0.0);
-                tot.damping_power_w += (ft - fel) * ddot;
-                fnt = ft;
+                fnt = (fel + damp * law.damping_scale(kind, delta) * ddot).max(0.0);
             }
-            let (ftan, ut, dp) = tangential(
+            let g_old = h.g[q];
+            let (ftan, ut, ut_old) = tangential(
                 &mut h.ft[q],
                 &mut h.a[q],
                 &nn,
@@ -410,8 +455,10 @@ pub fn wall_forces_frictional<const D: usize, L: LawKernel, const DAMP: bool, co
                 damp * law.damping_scale(kind, delta),
                 fr,
             );
+            let g_new: [f64; D] = std::array::from_fn(|c| ftan[c] + (fnt - fel) * nn[c]);
+            tot.dissipated_step_j += step_dissipation(&g_old, &g_new, &v_rel, ut, ut_old, fr.dt);
+            h.g[q] = g_new;
             tot.elastic_energy_j += u + ut;
-            tot.damping_power_w += dp;
             tot.max_overlap_m = tot.max_overlap_m.max(delta);
             kw += law.tangent_stiffness_in(kind, list.k[q], delta, &list.line, q);
             if RECORD {

@@ -13,14 +13,19 @@ use crate::contact::LawKernel;
 use crate::neighbor::{PairList, WallList};
 use crate::simbox::min_image;
 use crate::{Particles, Wall};
+use frictional::History;
 
 /// Totals gathered by one force evaluation.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct ForceTotals {
     /// elastic energy stored in all contacts [J]
     pub elastic_energy_j: f64,
-    /// power dissipated by the dashpots, Σ (F − F_el)·δ̇ [W]
+    /// power dissipated at this evaluation by the contacts booked as a power (the chain
+    /// kernels' dashpots, rolling resistance), Σ (F − F_el)·δ̇ [W]
     pub damping_power_w: f64,
+    /// energy the frictional contacts dissipated over the step that ended with this
+    /// evaluation, already integrated over it (`forces::frictional`) [J]
+    pub dissipated_step_j: f64,
     /// power delivered to the particles by moving walls, Σ F_wall→particle · v_wall [W]
     pub wall_power_w: f64,
     /// largest overlap [m]
@@ -48,9 +53,19 @@ pub struct ContactRecord {
     pub wall_tangential: Vec<Vec<[f64; 3]>>,
 }
 
+/// Energy a dashpot dissipated over the step [J]: −(Δt/2)(G_old + G_new)·v_rel, the
+/// trapezoid of its force G with the mid-step relative velocity (velocity Verlet's own sum;
+/// see `forces::frictional`).
+#[inline(always)]
+fn dashpot_step<const D: usize>(g_old: &[f64; D], g_new: &[f64; D], v_rel: &[f64; D], dt: f64) -> f64 {
+    -0.5 * dt * (0..D).map(|c| (g_old[c] + g_new[c]) * v_rel[c]).sum::<f64>()
+}
+
 /// Adds all pair forces to `p.force` (which the caller zeroed).
 ///
-/// `l`/`il` are the periodic lengths and their inverses (0 on open axes).
+/// `l`/`il` are the periodic lengths and their inverses (0 on open axes). With `DAMP`,
+/// `dash.g` keeps each pair's dashpot force for the trapezoid of its work over the next step
+/// of length `dt` [s], booked in `tot.dissipated_step_j`.
 #[allow(clippy::too_many_arguments)]
 pub fn pair_forces<const D: usize, L: LawKernel, const DAMP: bool, const RECORD: bool>(
     p: &mut Particles<D>,
@@ -58,6 +73,8 @@ pub fn pair_forces<const D: usize, L: LawKernel, const DAMP: bool, const RECORD:
     l: [f64; D],
     il: [f64; D],
     law: &L,
+    dash: &mut History<D>,
+    dt: f64,
     rec: &mut ContactRecord,
     tot: &mut ForceTotals,
 ) {
@@ -66,9 +83,12 @@ pub fn pair_forces<const D: usize, L: LawKernel, const DAMP: bool, const RECORD:
         rec.pair_overlap.resize(list.len(), 0.0);
         rec.pair_force.resize(list.len(), 0.0);
     }
+    if DAMP {
+        dash.fit(list.len());
+    }
     let (pos, vel, force) = (&p.pos, &p.vel, &mut p.force);
     let mut energy = 0.0;
-    let mut dpow = 0.0;
+    let mut step_j = 0.0;
     let mut max_ov: f64 = 0.0;
     for i in 0..n {
         let (a, b) = (list.start[i] as usize, list.start[i + 1] as usize);
@@ -97,6 +117,12 @@ pub fn pair_forces<const D: usize, L: LawKernel, const DAMP: bool, const RECORD:
                     rec.pair_overlap[q] = rs - r2.sqrt();
                     rec.pair_force[q] = 0.0;
                 }
+                if DAMP && dash.g[q] != [0.0; D] {
+                    // opened during the step: the first half of the trapezoid
+                    let v_rel: [f64; D] = std::array::from_fn(|c| vi[c] - vel[c][j]);
+                    step_j += dashpot_step(&dash.g[q], &[0.0; D], &v_rel, dt);
+                    dash.g[q] = [0.0; D];
+                }
                 continue;
             }
             let r = r2.sqrt();
@@ -113,7 +139,10 @@ pub fn pair_forces<const D: usize, L: LawKernel, const DAMP: bool, const RECORD:
                 }
                 let ddot = -vn * inv_r;
                 let ft = (fel + list.damp[q] * law.damping_scale(kind, delta) * ddot).max(0.0);
-                dpow += (ft - fel) * ddot;
+                let g_new: [f64; D] = std::array::from_fn(|c| (ft - fel) * d[c] * inv_r);
+                let v_rel: [f64; D] = std::array::from_fn(|c| vi[c] - vel[c][j]);
+                step_j += dashpot_step(&dash.g[q], &g_new, &v_rel, dt);
+                dash.g[q] = g_new;
                 f = ft;
             }
             energy += u;
@@ -134,22 +163,32 @@ pub fn pair_forces<const D: usize, L: LawKernel, const DAMP: bool, const RECORD:
         }
     }
     tot.elastic_energy_j += energy;
-    tot.damping_power_w += dpow;
+    tot.dissipated_step_j += step_j;
     tot.max_overlap_m = tot.max_overlap_m.max(max_ov);
 }
 
 /// Adds wall forces to the particles, sets each wall's `force` (the particles' push on it).
+/// With `DAMP`, `dash[w].g` keeps each candidate's dashpot force, as in [`pair_forces`].
+#[allow(clippy::too_many_arguments)]
 pub fn wall_forces<const D: usize, L: LawKernel, const DAMP: bool, const RECORD: bool>(
     p: &mut Particles<D>,
     walls: &mut [Wall<D>],
     lists: &[WallList],
     law: &L,
+    dash: &mut Vec<History<D>>,
+    dt: f64,
     rec: &mut ContactRecord,
     tot: &mut ForceTotals,
 ) {
     if RECORD {
         rec.wall_overlap.resize_with(walls.len(), Vec::new);
         rec.wall_force.resize_with(walls.len(), Vec::new);
+    }
+    if DAMP {
+        dash.resize_with(walls.len(), History::default);
+        for (h, list) in dash.iter_mut().zip(lists) {
+            h.fit(list.i.len());
+        }
     }
     for (w, (wall, list)) in walls.iter_mut().zip(lists).enumerate() {
         let n = wall.normal;
@@ -175,6 +214,11 @@ pub fn wall_forces<const D: usize, L: LawKernel, const DAMP: bool, const RECORD:
                     rec.wall_overlap[w][q] = delta;
                     rec.wall_force[w][q] = 0.0;
                 }
+                if DAMP && dash[w].g[q] != [0.0; D] {
+                    let v_rel: [f64; D] = std::array::from_fn(|c| p.vel[c][i] - vw[c]);
+                    tot.dissipated_step_j += dashpot_step(&dash[w].g[q], &[0.0; D], &v_rel, dt);
+                    dash[w].g[q] = [0.0; D];
+                }
                 continue;
             }
             let kind = if L::MIXED { list.kind[q] } else { 0 };
@@ -187,7 +231,11 @@ pub fn wall_forces<const D: usize, L: LawKernel, const DAMP: bool, const RECORD:
                     ddot += (p.vel[c][i] - vw[c]) * n[c];
                 }
                 let ft = (fel + list.damp[q] * law.damping_scale(kind, delta) * ddot).max(0.0);
-                tot.damping_power_w += (ft - fel) * ddot;
+                // the wall pushes the particle along −n̂
+                let g_new: [f64; D] = std::array::from_fn(|c| -(ft - fel) * n[c]);
+                let v_rel: [f64; D] = std::array::from_fn(|c| p.vel[c][i] - vw[c]);
+                tot.dissipated_step_j += dashpot_step(&dash[w].g[q], &g_new, &v_rel, dt);
+                dash[w].g[q] = g_new;
                 f = ft;
             }
             tot.elastic_energy_j += u;

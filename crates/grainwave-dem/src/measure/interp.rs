@@ -22,6 +22,51 @@ pub fn parabolic_peak(t1: f64, dt: f64, y0: f64, y1: f64, y2: f64) -> (f64, f64)
     (t1 + off * dt, y1 - 0.25 * (y0 - y2) * off)
 }
 
+/// The largest value of a series seen at every step, refined within the step by the
+/// parabola through the three samples around the discrete maximum ([`parabolic_peak`]):
+/// a force peak between two steps is found to O(Δt²) instead of at the sample.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PeakTracker {
+    /// the last sample (t, y)
+    last: Option<(f64, f64)>,
+    /// the largest sample: (t, y, the sample before, the sample after, step)
+    best: Option<(f64, f64, Option<f64>, Option<f64>, f64)>,
+}
+
+impl PeakTracker {
+    /// Adds the sample `y` at time `t` (samples one step apart).
+    pub fn observe(&mut self, t: f64, y: f64) {
+        if let Some(b) = self.best.as_mut()
+            && b.3.is_none()
+            && self.last.is_some_and(|(tl, _)| tl == b.0)
+        {
+            b.3 = Some(y);
+        }
+        if self.best.is_none_or(|b| y > b.1) {
+            let (before, step) = match self.last {
+                Some((tl, yl)) => (Some(yl), t - tl),
+                None => (None, 0.0),
+            };
+            self.best = Some((t, y, before, None, step));
+        }
+        self.last = Some((t, y));
+    }
+
+    /// (time, value) of the peak, `None` before the first sample.
+    pub fn peak(&self) -> Option<(f64, f64)> {
+        let (t, y, before, after, step) = self.best?;
+        Some(match (before, after) {
+            (Some(y0), Some(y2)) if step > 0.0 => parabolic_peak(t, step, y0, y, y2),
+            _ => (t, y),
+        })
+    }
+
+    /// The peak value, or `floor` when none is larger (or before the first sample).
+    pub fn max_or(&self, floor: f64) -> f64 {
+        self.peak().map_or(floor, |p| p.1.max(floor))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -31,6 +76,24 @@ mod tests {
         let f = |t: f64| 3.0 - 2.0 * (t - 0.37).powi(2);
         let (t, y) = parabolic_peak(0.0, 1.0, f(-1.0), f(0.0), f(1.0));
         assert!((t - 0.37).abs() < 1e-12 && (y - 3.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn tracker_refines_a_peak_between_samples() {
+        let f = |t: f64| 5.0 - 40.0 * (t - 0.213).powi(2);
+        let mut p = PeakTracker::default();
+        for k in 0..20 {
+            p.observe(0.05 * k as f64, f(0.05 * k as f64));
+        }
+        let (t, y) = p.peak().unwrap();
+        assert!((t - 0.213).abs() < 1e-12 && (y - 5.0).abs() < 1e-12, "{t} {y}");
+        // a maximum at the last sample is that sample
+        let mut q = PeakTracker::default();
+        for k in 0..5 {
+            q.observe(k as f64, k as f64);
+        }
+        assert_eq!(q.peak(), Some((4.0, 4.0)));
+        assert_eq!(PeakTracker::default().max_or(0.0), 0.0);
     }
 
     #[test]

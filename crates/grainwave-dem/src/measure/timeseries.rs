@@ -1,4 +1,5 @@
 //! In-memory time series of every particle and of the wall forces.
+use super::interp::PeakTracker;
 use crate::System;
 
 /// Positions, velocities and forces of every particle, sampled every `interval` steps.
@@ -73,7 +74,8 @@ impl<const D: usize> TimeSeries<D> {
     }
 }
 
-/// The normal force on every wall at every sampled step.
+/// The normal force on every wall at every sampled step, and its largest value over every
+/// step (refined within the step, [`PeakTracker`]).
 #[derive(Debug, Clone, Default)]
 pub struct WallSeries {
     /// sampling interval [steps]
@@ -84,6 +86,8 @@ pub struct WallSeries {
     pub normal_force_n: Vec<Vec<f64>>,
     /// per wall: position along its normal, (A − A₀)·n [m]
     pub displacement_m: Vec<Vec<f64>>,
+    /// per wall: the normal force's peak over every step observed
+    pub peaks: Vec<PeakTracker>,
 }
 
 impl WallSeries {
@@ -93,16 +97,31 @@ impl WallSeries {
             interval: interval.max(1),
             normal_force_n: vec![Vec::new(); sys.walls.len()],
             displacement_m: vec![Vec::new(); sys.walls.len()],
+            peaks: vec![PeakTracker::default(); sys.walls.len()],
             ..Default::default()
         };
+        s.track(sys);
         s.sample(sys);
         s
     }
 
-    /// Samples when the step count is a multiple of the interval.
+    /// The largest normal force on wall `w` over every step observed (at least 0) [N].
+    pub fn max_normal_force(&self, w: usize) -> f64 {
+        self.peaks.get(w).map_or(0.0, |p| p.max_or(0.0))
+    }
+
+    /// Reads the last step (every step: the peaks); samples when the step count is a
+    /// multiple of the interval.
     pub fn observe<const D: usize>(&mut self, sys: &System<D>) {
+        self.track(sys);
         if sys.step_count.is_multiple_of(self.interval) {
             self.sample(sys);
+        }
+    }
+
+    fn track<const D: usize>(&mut self, sys: &System<D>) {
+        for (p, wall) in self.peaks.iter_mut().zip(&sys.walls) {
+            p.observe(sys.time, wall.normal_force());
         }
     }
 

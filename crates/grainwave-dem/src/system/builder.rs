@@ -316,6 +316,8 @@ impl<const D: usize> SystemBuilder<D> {
             } else {
                 Vec::new()
             },
+            dashpot: History::default(),
+            wall_dashpot: Vec::new(),
             laws,
             neighbors: NeighborList::new(skin),
             record: self.record_contacts.then(ContactRecord::default),

@@ -225,6 +225,12 @@ impl Checkpoint {
             );
         }
         self.put_f64(format!("{prefix}_a"), h.a.clone());
+        for c in 0..D {
+            self.put_f64(
+                format!("{prefix}_g_{}", AXES[c]),
+                h.g.iter().map(|f| f[c]).collect(),
+            );
+        }
     }
 
     pub(super) fn history<const D: usize>(&self, prefix: &str, len: usize) -> Result<History<D>, DemError> {
@@ -236,7 +242,18 @@ impl Checkpoint {
                 f[c] = *x;
             }
         }
-        Ok(History { ft, a })
+        // the non-conservative force of the last step (zero in checkpoints written before
+        // it was kept: their first step books its work to first order)
+        let mut g = vec![[0.0; D]; len];
+        for c in 0..D {
+            let name = format!("{prefix}_g_{}", AXES[c]);
+            if self.has(&name) {
+                for (f, x) in g.iter_mut().zip(self.f64s(&name, Some(len))?) {
+                    f[c] = *x;
+                }
+            }
+        }
+        Ok(History { ft, a, g })
     }
 
     fn put_tangential(&mut self, prefix: &str, v: &[[f64; 3]]) {
@@ -365,6 +382,13 @@ impl<const D: usize> System<D> {
             cp.put_history("history", h);
             for (k, h) in self.wall_history.iter().enumerate() {
                 cp.put_history(&format!("wall_{k}_history"), h);
+            }
+        }
+        // frictionless dashpots: their forces of the last step
+        if self.history.is_none() && !self.dashpot.g.is_empty() {
+            cp.put_history("dashpot", &self.dashpot);
+            for (k, h) in self.wall_dashpot.iter().enumerate() {
+                cp.put_history(&format!("wall_{k}_dashpot"), h);
             }
         }
         cp.put_flag("record", self.record.is_some());

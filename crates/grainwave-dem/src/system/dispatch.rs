@@ -86,6 +86,8 @@ impl<const D: usize> System<D> {
             &mut self.walls,
             &lists.walls,
             law,
+            &mut Vec::new(),
+            self.dt,
             &mut scratch,
             &mut tot,
         );
@@ -118,7 +120,16 @@ impl<const D: usize> System<D> {
             rec,
             &mut tot,
         );
-        forces::wall_forces::<D, L, DAMP, REC>(p, &mut self.walls, &lists.walls, law, rec, &mut tot);
+        forces::wall_forces::<D, L, DAMP, REC>(
+            p,
+            &mut self.walls,
+            &lists.walls,
+            law,
+            &mut self.wall_dashpot,
+            self.dt,
+            rec,
+            &mut tot,
+        );
         self.totals = tot;
     }
 
@@ -148,9 +159,19 @@ impl<const D: usize> System<D> {
         if lists.is_chain() {
             forces::chain_forces::<D, L, DAMP, REC>(p, &lists.pairs, law, &mut lists.scratch, rec, &mut tot);
         } else {
-            forces::pair_forces::<D, L, DAMP, REC>(p, &lists.pairs, l, il, law, rec, &mut tot);
+            let dash = &mut self.dashpot;
+            forces::pair_forces::<D, L, DAMP, REC>(p, &lists.pairs, l, il, law, dash, self.dt, rec, &mut tot);
         }
-        forces::wall_forces::<D, L, DAMP, REC>(p, &mut self.walls, &lists.walls, law, rec, &mut tot);
+        forces::wall_forces::<D, L, DAMP, REC>(
+            p,
+            &mut self.walls,
+            &lists.walls,
+            law,
+            &mut self.wall_dashpot,
+            self.dt,
+            rec,
+            &mut tot,
+        );
         self.totals = tot;
     }
 

@@ -29,6 +29,34 @@ use crate::{DemError, Gravity, Integrator, Particles, SimBox, Species, Wall};
 /// (partners near in space are near in memory); smaller ones keep the input order.
 pub const SPATIAL_ORDER_MIN_PARTICLES: usize = 4096;
 
+/// The largest distance a particle may move in one step, as a fraction of its radius: a
+/// step that moves one farther stops the run ([`DemError::TooFast`]). A tenth of a radius is
+/// far beyond any resolved contact (velocity Verlet at the automatic step t_c/50 moves a
+/// colliding particle about 0.06 δ_max per step, and δ_max/R ≲ 0.03 even for glass at
+/// 100 m/s), yet well short of the radius or two over which a particle passes through a
+/// neighbour unseen.
+pub const MAX_STEP_TRAVEL: f64 = 0.1;
+
+/// The travel per step the automatic step allows the excitation speed, as a fraction of the
+/// smallest radius (a tenth of [`MAX_STEP_TRAVEL`], so that faster particles than the
+/// excitation still pass the check): see [`travel_step_s`].
+pub const AUTO_STEP_TRAVEL: f64 = 0.01;
+
+/// Initial overlaps up to this fraction of the smaller radius of the pair are accepted (soft
+/// jammed packings reach a few tenths); larger ones are refused before the run
+/// ([`System::check_initial_overlaps`]).
+pub const MAX_INITIAL_OVERLAP: f64 = 0.5;
+
+/// The longest step at which a particle at `speed` [m/s] moves [`AUTO_STEP_TRAVEL`] of
+/// `r_min` [m] (infinite at rest) [s].
+pub fn travel_step_s(r_min: f64, speed: f64) -> f64 {
+    if speed.abs() > 0.0 {
+        AUTO_STEP_TRAVEL * r_min / speed.abs()
+    } else {
+        f64::INFINITY
+    }
+}
+
 /// Energy bookkeeping of a run [J].
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct EnergyLedger {
@@ -68,6 +96,10 @@ pub struct System<const D: usize> {
     record: Option<ContactRecord>,
     history: Option<History<D>>,
     wall_history: Vec<History<D>>,
+    /// frictionless damped contacts: each pair's dashpot force of the last step (`g` only)
+    dashpot: History<D>,
+    /// the same per wall candidate
+    wall_dashpot: Vec<History<D>>,
     totals: ForceTotals,
     kinetic_j: f64,
     ledger: EnergyLedger,
@@ -227,7 +259,8 @@ impl<const D: usize> System<D> {
                 self.particles.pos[c].iter_mut().for_each(|x| *x = b.wrap(c, *x));
             }
         }
-        let want_maps = self.record.is_some() || self.history.is_some();
+        let damped = self.laws.is_damped() && self.history.is_none();
+        let want_maps = self.record.is_some() || self.history.is_some() || damped;
         let old = want_maps.then(|| (self.neighbors.pairs.clone(), self.neighbors.walls.clone()));
         self.neighbors
             .build(&self.particles, &self.walls, &self.simbox, &self.laws)?;
@@ -245,6 +278,12 @@ impl<const D: usize> System<D> {
             }
             for (h, m) in self.wall_history.iter_mut().zip(&wall_maps) {
                 h.remap(m);
+            }
+            if damped {
+                self.dashpot.remap(&map);
+                for (h, m) in self.wall_dashpot.iter_mut().zip(&wall_maps) {
+                    h.remap(m);
+                }
             }
             self.pair_map = Some(map);
             self.wall_maps = Some(wall_maps);
@@ -283,6 +322,12 @@ impl<const D: usize> System<D> {
             + self.neighbors.bytes()
             + self.history.as_ref().map_or(0, hist)
             + self.wall_history.iter().map(hist).sum::<usize>()
+            + self.dashpot.g.capacity() * 8 * D
+            + self
+                .wall_dashpot
+                .iter()
+                .map(|h| h.g.capacity() * 8 * D)
+                .sum::<usize>()
             + self.fixed.capacity() * 8
     }
 
@@ -331,6 +376,100 @@ impl<const D: usize> System<D> {
                     }
                 }
             }
+        }
+    }
+
+    /// After a step's drift with velocities bounded by `vmax` [m/s]: the particle that moved
+    /// more than [`MAX_STEP_TRAVEL`] of its radius, if any (exact per particle, looked at
+    /// only when the bound says "maybe").
+    fn check_travel(&self, vmax: f64) -> Result<(), DemError> {
+        let dt = self.dt;
+        if !(dt * vmax > MAX_STEP_TRAVEL * self.r_min) {
+            return Ok(());
+        }
+        let p = &self.particles;
+        let mut worst: Option<(usize, f64)> = None;
+        for i in 0..p.len() {
+            let v = (0..D).map(|c| p.vel[c][i] * p.vel[c][i]).sum::<f64>().sqrt();
+            let frac = dt * v / p.radius[i];
+            if frac > MAX_STEP_TRAVEL && worst.is_none_or(|w| frac > w.1) {
+                worst = Some((i, frac));
+            }
+        }
+        match worst {
+            None => Ok(()),
+            Some((i, frac)) => Err(DemError::TooFast {
+                step: self.step_count + 1,
+                time_s: (self.step_count + 1) as f64 * dt,
+                id: p.id[i],
+                travel_m: frac * p.radius[i],
+                speed_m_s: frac * p.radius[i] / dt,
+                radius_m: p.radius[i],
+                fraction: frac,
+                limit: MAX_STEP_TRAVEL,
+            }),
+        }
+    }
+
+    /// The largest overlap now, relative to the smaller radius of its pair: (first id, the
+    /// other id or the wall's name, overlap [m], the smaller radius [m]).
+    pub fn largest_overlap(&self) -> Option<(u32, String, f64, f64)> {
+        let (l, il) = (
+            self.simbox.periodic_lengths(),
+            self.simbox.inverse_periodic_lengths(),
+        );
+        let (p, list) = (&self.particles, &self.neighbors.pairs);
+        let mut best: Option<(u32, String, f64, f64)> = None;
+        let mut see = |a: u32, b: String, ov: f64, r: f64| {
+            if ov > 0.0 && best.as_ref().is_none_or(|x| ov / r > x.2 / x.3) {
+                best = Some((a, b, ov, r));
+            }
+        };
+        for i in 0..p.len() {
+            for q in list.start[i] as usize..list.start[i + 1] as usize {
+                let j = list.j[q] as usize;
+                let r2: f64 = (0..D)
+                    .map(|c| crate::simbox::min_image(p.pos[c][i] - p.pos[c][j], l[c], il[c]).powi(2))
+                    .sum();
+                let ov = p.radius[i] + p.radius[j] - r2.sqrt();
+                let (a, b) = if p.id[i] < p.id[j] { (i, j) } else { (j, i) };
+                see(
+                    p.id[a],
+                    format!("particle {}", p.id[b]),
+                    ov,
+                    p.radius[i].min(p.radius[j]),
+                );
+            }
+        }
+        for (w, wl) in self.walls.iter().zip(&self.neighbors.walls) {
+            for &i in &wl.i {
+                let i = i as usize;
+                let dist: f64 = (0..D).map(|c| (w.point[c] - p.pos[c][i]) * w.normal[c]).sum();
+                see(
+                    p.id[i],
+                    format!("wall `{}`", w.name),
+                    p.radius[i] - dist,
+                    p.radius[i],
+                );
+            }
+        }
+        best
+    }
+
+    /// Refuses a state whose largest overlap exceeds [`MAX_INITIAL_OVERLAP`] of the smaller
+    /// radius (two particles at one place, a misplaced wall or particle), naming the pair.
+    pub fn check_initial_overlaps(&self) -> Result<(), DemError> {
+        match self.largest_overlap() {
+            Some((a, b, ov, r)) if ov > MAX_INITIAL_OVERLAP * r => Err(DemError::invalid(
+                "particles",
+                format!(
+                    "particle {a} and {b} overlap by {ov:.4e} m, {:.3} of the smaller radius {r:.4e} m, before the run starts; \
+                     overlaps up to {MAX_INITIAL_OVERLAP} of a radius are accepted (jammed packings have far smaller \
+                     ones): move them apart, or prepare the packing ([prepare], `grainwave prepare`)",
+                    ov / r
+                ),
+            )),
+            _ => Ok(()),
         }
     }
 

@@ -238,6 +238,15 @@ impl<const D: usize> System<D> {
                     cp.history(&format!("wall_{k}_history"), self.neighbors.walls[k].i.len())?;
             }
         }
+        if self.history.is_none() && cp.has("dashpot_a") {
+            self.dashpot = cp.history("dashpot", self.neighbors.pairs.len())?;
+            self.wall_dashpot = (0..nw)
+                .map(|k| cp.history(&format!("wall_{k}_dashpot"), self.neighbors.walls[k].i.len()))
+                .collect::<Result<_, _>>()?;
+        } else {
+            self.dashpot = Default::default();
+            self.wall_dashpot = Vec::new();
+        }
         if self.record.is_some() {
             let counts = cp.u64s("record_walls", Some(3))?;
             if counts.iter().any(|&c| c as usize > nw) {

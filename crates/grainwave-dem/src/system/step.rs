@@ -102,7 +102,12 @@ impl<const D: usize> System<D> {
         }
         self.hold_fixed();
         // every particle moved at most dt·|v|max this step (|v|max ≤ the norm of the component maxima)
-        self.disp_bound += dt * vmax_c.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let vmax = vmax_c.iter().map(|v| v * v).sum::<f64>().sqrt();
+        self.disp_bound += dt * vmax;
+        if let Err(e) = self.check_travel(vmax) {
+            self.ahead = None;
+            return Err(e);
+        }
         self.time = (self.step_count + 1) as f64 * dt;
         for w in &mut self.walls {
             let p0 = w.point;
@@ -199,6 +204,8 @@ impl<const D: usize> System<D> {
             self.ledger.work_in_j += dt * (before.0 + before.2);
             self.ledger.dissipated_j += dt * before.1;
         }
+        // the frictional contacts' dissipation comes integrated over this step
+        self.ledger.dissipated_j += self.totals.dissipated_step_j;
         self.step_count += 1;
         self.check_stability()
     }

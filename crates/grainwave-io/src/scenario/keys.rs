@@ -44,7 +44,7 @@ pub const KEYS: &[KeyDoc] = &[
         "simulation.timestep",
         "s",
         "\"auto\"",
-        "Time step, or \"auto\": the smaller of the binary contact time at the excitation speed and the period 2π/ω of the stiffest static contact, divided by `timestep_divisor`. A step above a fifth of the contact time is refused unless `--force`."
+        "Time step, or \"auto\": the smaller of the binary contact time at the excitation speed and the period 2π/ω of the stiffest static contact, divided by `timestep_divisor`, and at most the time in which the excitation speed covers a hundredth of the smallest radius. A step above a fifth of the contact time is refused unless `--force`; a step in which any particle moves more than a tenth of its radius stops the run."
     ),
     k!(
         "simulation.timestep_divisor",

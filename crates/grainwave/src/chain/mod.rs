@@ -96,7 +96,11 @@ pub fn plan(loaded: &Loaded, opts: &Options) -> Result<Plan, RunError> {
             .into());
     }
     let (dt_s, dt_auto) = match s.simulation.timestep.value() {
-        None => (shortest / s.simulation.timestep_divisor, true),
+        // a fast striker or piston shrinks the step rather than passing through the chain
+        None => (
+            (shortest / s.simulation.timestep_divisor).min(spec.travel_step_s()),
+            true,
+        ),
         Some(dt) => {
             let tc = timescales.contact_time();
             if dt > tc / 5.0 {

@@ -16,6 +16,7 @@ pub mod waves;
 
 use crate::RunError;
 use crate::chain::Options;
+use grainwave_dem::measure::interp::PeakTracker;
 use grainwave_dem::measure::{EnergyMonitor, WallSeries};
 use grainwave_dem::{ContactTimescales, Integrator, System, SystemBuilder};
 use grainwave_io::scenario::{Loaded, prepare};
@@ -80,6 +81,9 @@ pub fn plan<const D: usize>(loaded: &Loaded, opts: &Options) -> Result<Plan<D>, 
     let sys = probe
         .build()
         .map_err(|e| grainwave_io::scenario::dem_error(loaded, e))?;
+    // two particles at one place, or a misplaced one: named now, not as an unstable step 1
+    sys.check_initial_overlaps()
+        .map_err(|e| grainwave_io::scenario::dem_error(loaded, e))?;
     // open contacts close at the excitation speed, or at what gravity gives over the box
     let g = sys.gravity.at(0.0).iter().map(|x| x * x).sum::<f64>().sqrt();
     let height = s
@@ -97,7 +101,10 @@ pub fn plan<const D: usize>(loaded: &Loaded, opts: &Options) -> Result<Plan<D>, 
                     "nothing moves and no contact is closed, so there is no contact time to take the step from: give a timestep in s",
                 )
             })?;
-            (t / s.simulation.timestep_divisor, true)
+            // and short enough that the fastest excitation moves a hundredth of the smallest
+            // radius per step (a fast body shrinks the step rather than tunnelling)
+            let travel = grainwave_dem::system::travel_step_s(sys.particles.min_radius(), v_char);
+            ((t / s.simulation.timestep_divisor).min(travel), true)
         }
         Some(dt) => {
             if let Some(tc) = timescales.contact_time()
@@ -188,7 +195,12 @@ pub struct EnergySeries {
     pub kinetic_j: Vec<f64>,
     /// elastic energy
     pub elastic_j: Vec<f64>,
-    /// total energy (free walls and gravity included)
+    /// gravitational potential energy of the particles, −Σ m g·r (0 when g varies in
+    /// time: its work is in `work_in_j` instead)
+    pub gravity_j: Vec<f64>,
+    /// kinetic and gravitational energy of the free walls
+    pub wall_j: Vec<f64>,
+    /// total energy: kinetic + elastic + gravity + wall
     pub total_j: Vec<f64>,
     /// work in by walls (and varying gravity)
     pub work_in_j: Vec<f64>,
@@ -201,6 +213,8 @@ impl EnergySeries {
         self.time_s.push(sys.time);
         self.kinetic_j.push(sys.kinetic_energy());
         self.elastic_j.push(sys.elastic_energy());
+        self.gravity_j.push(sys.gravity_energy());
+        self.wall_j.push(sys.wall_energy());
         self.total_j.push(sys.total_energy());
         self.work_in_j.push(sys.ledger().work_in_j);
         self.dissipated_j.push(sys.ledger().dissipated_j);
@@ -218,8 +232,10 @@ pub struct Outcome<const D: usize> {
     pub energy: EnergyMonitor,
     /// energies at the sample times
     pub energy_series: EnergySeries,
-    /// wall forces and positions at the sample times
+    /// wall forces and positions at the sample times (and their peaks over every step)
     pub walls: WallSeries,
+    /// the largest overlap over every step [m]
+    pub peak_overlap: PeakTracker,
     /// wall-clock time of the integration [s]
     pub wall_seconds: f64,
     /// the step the run started from (0, or a checkpoint's step when resumed)
@@ -253,6 +269,8 @@ pub fn simulate_system<const D: usize>(
     let mut energy_series = EnergySeries::default();
     energy_series.sample(&sys);
     let mut walls = WallSeries::new(&sys, plan.sample_every);
+    let mut peak_overlap = PeakTracker::default();
+    peak_overlap.observe(sys.time, sys.totals().max_overlap_m);
     for o in observers.iter_mut() {
         o.observe(&sys)?;
     }
@@ -263,6 +281,7 @@ pub fn simulate_system<const D: usize>(
         sys.step()?;
         energy.observe(&sys);
         walls.observe(&sys);
+        peak_overlap.observe(sys.time, sys.totals().max_overlap_m);
         if step.is_multiple_of(plan.sample_every) {
             energy_series.sample(&sys);
         }
@@ -284,6 +303,7 @@ pub fn simulate_system<const D: usize>(
         energy,
         energy_series,
         walls,
+        peak_overlap,
         wall_seconds,
         start_step,
     })

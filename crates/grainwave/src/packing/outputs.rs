@@ -193,14 +193,19 @@ pub fn write<const D: usize>(
     }
     let e = &o.energy_series;
     atomic::write_with(&f("energy.csv"), |w| {
-        writeln!(w, "time_s,kinetic_j,elastic_j,total_j,work_in_j,dissipated_j")?;
+        writeln!(
+            w,
+            "time_s,kinetic_j,elastic_j,gravity_j,wall_j,total_j,work_in_j,dissipated_j"
+        )?;
         for k in 0..e.time_s.len() {
             writeln!(
                 w,
-                "{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{},{}",
                 num(e.time_s[k]),
                 num(e.kinetic_j[k]),
                 num(e.elastic_j[k]),
+                num(e.gravity_j[k]),
+                num(e.wall_j[k]),
                 num(e.total_j[k]),
                 num(e.work_in_j[k]),
                 num(e.dissipated_j[k])
@@ -216,6 +221,12 @@ pub fn write<const D: usize>(
         ax.title("Energy").x_label("time [ms]").y_label("energy [J]");
         ax.line(&t, &e.kinetic_j).label("kinetic");
         ax.line(&t, &e.elastic_j).label("elastic");
+        if e.gravity_j.iter().any(|x| *x != 0.0) {
+            ax.line(&t, &e.gravity_j).label("gravity");
+        }
+        if e.wall_j.iter().any(|x| *x != 0.0) {
+            ax.line(&t, &e.wall_j).label("free walls");
+        }
         ax.line(&t, &e.total_j).label("total");
         if e.dissipated_j.iter().any(|x| *x != 0.0) {
             ax.line(&t, &e.dissipated_j).label("dissipated");

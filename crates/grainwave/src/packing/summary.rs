@@ -16,7 +16,8 @@ pub struct WallSummary {
     pub final_normal_force_n: f64,
     /// mean normal push over the last tenth of the run [N]
     pub late_mean_normal_force_n: f64,
-    /// largest normal push [N]
+    /// largest normal push over every step of the run, refined within the step by a
+    /// parabola through the three steps around the largest [N]
     pub max_normal_force_n: f64,
     /// displacement along the outward normal [m]
     pub displacement_m: f64,
@@ -78,6 +79,9 @@ pub struct PackingSummary {
     pub contacts_closed: usize,
     /// largest overlap at the end divided by the smallest radius
     pub max_overlap_ratio: f64,
+    /// largest overlap over every step of the run (refined within the step) divided by the
+    /// smallest radius
+    pub peak_overlap_ratio: f64,
     /// energies
     pub energy: EnergySummary,
     /// walls
@@ -131,7 +135,7 @@ pub fn build<const D: usize>(o: &Outcome<D>) -> PackingSummary {
                 kind: kind(&wall.motion),
                 final_normal_force_n: wall.normal_force(),
                 late_mean_normal_force_n: tail.iter().sum::<f64>() / tail.len() as f64,
-                max_normal_force_n: f.iter().copied().fold(0.0, f64::max),
+                max_normal_force_n: o.walls.max_normal_force(w),
                 displacement_m: grainwave_dem::vector::dot(&wall.displacement(), &wall.normal),
                 speed_m_per_s: grainwave_dem::vector::dot(&wall.velocity, &wall.normal),
             }
@@ -179,6 +183,7 @@ pub fn build<const D: usize>(o: &Outcome<D>) -> PackingSummary {
         neighbor_builds: sys.neighbors().builds,
         contacts_closed: closed,
         max_overlap_ratio: sys.totals().max_overlap_m / sys.particles.min_radius(),
+        peak_overlap_ratio: o.peak_overlap.max_or(0.0) / sys.particles.min_radius(),
         energy: EnergySummary {
             initial_j: ledger.initial_j,
             final_j: sys.total_energy(),
