@@ -29,35 +29,52 @@ pub fn parabolic_peak(t1: f64, dt: f64, y0: f64, y1: f64, y2: f64) -> (f64, f64)
 pub struct PeakTracker {
     /// the last sample (t, y)
     last: Option<(f64, f64)>,
-    /// the largest sample: (t, y, the sample before, the sample after, step)
-    best: Option<(f64, f64, Option<f64>, Option<f64>, f64)>,
+    /// the largest sample and its neighbours
+    best: Option<Best>,
+}
+
+/// The largest sample of a [`PeakTracker`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Best {
+    t: f64,
+    y: f64,
+    before: Option<f64>,
+    after: Option<f64>,
+    /// the spacing of the samples [s]
+    step: f64,
 }
 
 impl PeakTracker {
     /// Adds the sample `y` at time `t` (samples one step apart).
     pub fn observe(&mut self, t: f64, y: f64) {
         if let Some(b) = self.best.as_mut()
-            && b.3.is_none()
-            && self.last.is_some_and(|(tl, _)| tl == b.0)
+            && b.after.is_none()
+            && self.last.is_some_and(|(tl, _)| tl == b.t)
         {
-            b.3 = Some(y);
+            b.after = Some(y);
         }
-        if self.best.is_none_or(|b| y > b.1) {
+        if self.best.is_none_or(|b| y > b.y) {
             let (before, step) = match self.last {
                 Some((tl, yl)) => (Some(yl), t - tl),
                 None => (None, 0.0),
             };
-            self.best = Some((t, y, before, None, step));
+            self.best = Some(Best {
+                t,
+                y,
+                before,
+                after: None,
+                step,
+            });
         }
         self.last = Some((t, y));
     }
 
     /// (time, value) of the peak, `None` before the first sample.
     pub fn peak(&self) -> Option<(f64, f64)> {
-        let (t, y, before, after, step) = self.best?;
-        Some(match (before, after) {
-            (Some(y0), Some(y2)) if step > 0.0 => parabolic_peak(t, step, y0, y, y2),
-            _ => (t, y),
+        let b = self.best?;
+        Some(match (b.before, b.after) {
+            (Some(y0), Some(y2)) if b.step > 0.0 => parabolic_peak(b.t, b.step, y0, b.y, y2),
+            _ => (b.t, b.y),
         })
     }
 

@@ -31,10 +31,10 @@ pub const SPATIAL_ORDER_MIN_PARTICLES: usize = 4096;
 
 /// The largest distance a particle may move in one step, as a fraction of its radius: a
 /// step that moves one farther stops the run ([`DemError::TooFast`]). A tenth of a radius is
-/// far beyond any resolved contact (velocity Verlet at the automatic step t_c/50 moves a
-/// colliding particle about 0.06 δ_max per step, and δ_max/R ≲ 0.03 even for glass at
-/// 100 m/s), yet well short of the radius or two over which a particle passes through a
-/// neighbour unseen.
+/// far beyond any resolved contact (at the automatic step t_c/50 a colliding Hertz sphere
+/// moves v·t_c/50 ≈ 0.06 δ_max per step, t_c ≈ 2.94 δ_max/v, and δ_max/R is 0.09 for glass
+/// spheres at 100 m/s or the thesis's rubber beads at 1 m/s), yet well short of the radius or
+/// two over which a particle passes through a neighbour unseen.
 pub const MAX_STEP_TRAVEL: f64 = 0.1;
 
 /// The travel per step the automatic step allows the excitation speed, as a fraction of the
