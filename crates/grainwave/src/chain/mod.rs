@@ -150,10 +150,17 @@ pub fn plan(loaded: &Loaded, opts: &Options) -> Result<Plan, RunError> {
     };
     let steps_f = (duration_s / dt_s).ceil().max(1.0);
     if !(steps_f <= 2e9) {
-        let why = if s.simulation.duration.value().is_none() {
-            " (the automatic duration: the theoretical wave crosses the chain slowly)"
+        let travel_limited = dt_auto && spec.travel_step_s() < shortest / s.simulation.timestep_divisor;
+        let why = if travel_limited {
+            format!(
+                " (the step is this small because at {:e} m/s a bead may move at most a hundredth of \
+                 its radius per step: lower striker.velocity)",
+                spec.excitation.speed()
+            )
+        } else if s.simulation.duration.value().is_none() {
+            " (the automatic duration: the theoretical wave crosses the chain slowly)".to_string()
         } else {
-            ""
+            String::new()
         };
         return Err(loaded
             .error_at(
