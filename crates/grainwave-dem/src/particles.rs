@@ -1,9 +1,17 @@
 //! Particle state in structure-of-arrays storage.
 
+/// The largest particle id: ids are stored as int64 in `.npz` files, VTK and NumPy arrays.
+pub const MAX_PARTICLE_ID: u64 = i64::MAX as u64;
+
 /// All particles of a system, one array per quantity (structure of arrays).
 ///
-/// Index `i` is the particle's slot; `id[i]` is its original index (slots may be reordered
-/// for memory locality, ids never change).
+/// Index `i` is the particle's slot (slots may be reordered for memory locality). Two
+/// numbers name a particle and move with it through every reorder:
+/// - `tag[i]`: its **id**, the number users see (the `id` column of the state file it came
+///   from, else assigned in input order; unique, any value in 0..=i64::MAX). Outputs, error
+///   messages and `sensors.particle` use it.
+/// - `id[i]`: its **input index**, 0..n−1 in the order the particles were added; outputs
+///   are written in this order (so a file read and written back keeps its row order).
 #[derive(Debug, Clone)]
 pub struct Particles<const D: usize> {
     /// position components [m]
@@ -20,8 +28,13 @@ pub struct Particles<const D: usize> {
     pub inv_mass: Vec<f64>,
     /// species index into the system's species table
     pub species: Vec<u16>,
-    /// original index
+    /// input index, 0..n−1 in the order the particles were added (dense: outputs use it as
+    /// an array index); see `tag` for the id users see
     pub id: Vec<u32>,
+    /// the particle's id as users see it (state files, outputs, `sensors.particle`); by
+    /// default the input index, else the id its state file gives it (LAMMPS calls this the
+    /// atom tag). Unique; [`SystemBuilder::build`](crate::SystemBuilder::build) checks.
+    pub tag: Vec<u64>,
     /// rotation state, when the system has tangential forces or rolling resistance
     pub rot: Option<Rotation>,
 }
@@ -69,6 +82,7 @@ impl<const D: usize> Particles<D> {
             inv_mass: Vec::new(),
             species: Vec::new(),
             id: Vec::new(),
+            tag: Vec::new(),
             rot: None,
         }
     }
@@ -83,7 +97,8 @@ impl<const D: usize> Particles<D> {
         self.radius.is_empty()
     }
 
-    /// Adds a particle and returns its slot.
+    /// Adds a particle and returns its slot; its input index and its id (`tag`) are the
+    /// slot (set another id with [`Particles::set_tag`] or the builder).
     pub fn push(&mut self, pos: [f64; D], vel: [f64; D], radius: f64, mass: f64, species: u16) -> usize {
         let i = self.len();
         for c in 0..D {
@@ -100,12 +115,46 @@ impl<const D: usize> Particles<D> {
         });
         self.species.push(species);
         self.id.push(i as u32);
+        self.tag.push(i as u64);
         i
     }
 
+    /// Gives slot `i` the id `tag` (uniqueness is checked when the system is built).
+    pub fn set_tag(&mut self, i: usize, tag: u64) {
+        self.tag[i] = tag;
+    }
+
+    /// For each input index (0..n−1, see `id`), the slot that holds that particle now.
+    pub fn slots_in_input_order(&self) -> Vec<usize> {
+        let mut slots = vec![usize::MAX; self.len()];
+        for (slot, &id) in self.id.iter().enumerate() {
+            if let Some(s) = slots.get_mut(id as usize) {
+                *s = slot;
+            }
+        }
+        slots
+    }
+
+    /// The slot of the particle with id `tag`, if any (a linear search: for set-up, not for
+    /// loops over particles).
+    pub fn slot_of_tag(&self, tag: u64) -> Option<usize> {
+        self.tag.iter().position(|&t| t == tag)
+    }
+
+    /// The first id given to two particles, with their slots (ascending), if any.
+    pub fn duplicate_tag(&self) -> Option<(u64, usize, usize)> {
+        let mut order: Vec<usize> = (0..self.tag.len()).collect();
+        order.sort_unstable_by_key(|&i| (self.tag[i], i));
+        order
+            .windows(2)
+            .find(|w| self.tag[w[0]] == self.tag[w[1]])
+            .map(|w| (self.tag[w[0]], w[0].min(w[1]), w[0].max(w[1])))
+    }
+
     /// Permutes every per-particle array (rotation included): slot `k` takes old slot
-    /// `perm[k]`. `perm` must be a permutation of `0..len()`; `id` moves with the particles, so
-    /// `id[k]` stays the original index of what now lives in slot `k`.
+    /// `perm[k]`. `perm` must be a permutation of `0..len()`; `id` and `tag` move with the
+    /// particles, so `id[k]` stays the input index and `tag[k]` the id of what now lives in
+    /// slot `k`.
     ///
     /// # Panics
     /// If `perm` is not a permutation of `0..len()` (a programming error, not user input).
@@ -133,6 +182,7 @@ impl<const D: usize> Particles<D> {
         apply(&mut self.inv_mass, perm);
         apply(&mut self.species, perm);
         apply(&mut self.id, perm);
+        apply(&mut self.tag, perm);
         if let Some(r) = self.rot.as_mut() {
             for c in 0..3 {
                 apply(&mut r.omega[c], perm);
@@ -147,7 +197,8 @@ impl<const D: usize> Particles<D> {
     pub fn bytes(&self) -> usize {
         let mut b = (self.radius.capacity() + self.mass.capacity() + self.inv_mass.capacity()) * 8
             + self.species.capacity() * 2
-            + self.id.capacity() * 4;
+            + self.id.capacity() * 4
+            + self.tag.capacity() * 8;
         for c in 0..D {
             b += (self.pos[c].capacity() + self.vel[c].capacity() + self.force[c].capacity()) * 8;
         }

@@ -89,7 +89,7 @@ fn slab_method_measures_the_hexagonal_longitudinal_speed() {
 fn an_accelerometer_record_is_the_sampled_acceleration_history() {
     let (b, _, _) = hex_crystal(40, 4, |x| if x < 0.02 { 1e-3 } else { 0.0 });
     let mut sys = b.build().unwrap();
-    let target = 25u32;
+    let target = 25u64;
     let rate = 1.0 / (7.3 * sys.dt);
     let mut sensor = Sensor::new(
         "A",

@@ -294,7 +294,7 @@ rolling_omega0 = 2.0
 [particles]
 list = [
   { species = "disk", position = [0.05, 0.05], velocity = [0.0, 0.0], radius = 3e-3, fixed = false },
-  { position = [0.06, 0.05], mass = 1e-4 },
+  { position = [0.06, 0.05], mass = 1e-4, id = 7 },
 ]
 "#;
 

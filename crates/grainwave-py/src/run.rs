@@ -202,7 +202,7 @@ fn state_dict<'py, const D: usize>(py: Python<'py>, sys: &System<D>) -> PyResult
     d.set_item("radius_m", arr1(py, p.radius.clone()))?;
     d.set_item("mass_kg", arr1(py, p.mass.clone()))?;
     d.set_item("species", p.species.clone().into_pyarray(py))?;
-    d.set_item("id", p.id.clone().into_pyarray(py))?;
+    d.set_item("id", p.tag.clone().into_pyarray(py))?;
     if let Some(r) = &p.rot {
         let comps = grainwave_dem::particles::Rotation::components(D);
         let w: Vec<f64> = (0..n)

@@ -128,3 +128,67 @@ fn packing_input_errors_name_the_key() {
         assert!(!out.exists(), "no folder for invalid input");
     }
 }
+
+#[test]
+fn a_hilbert_ordered_run_writes_its_final_state_with_the_files_ids_and_rows() {
+    // ≥ 4096 particles are stored along a Hilbert curve; state_final.csv must still list
+    // them in file order with the file's ids (a permutation far from the row numbers), so
+    // that a run started from it names the same particles
+    let tmp = tempfile::tempdir().unwrap();
+    let (n, cols, r) = (4200usize, 70usize, 1e-3);
+    let mut csv = String::from("x,y,r,id\n");
+    let mut want = Vec::new();
+    for k in 0..n {
+        let (x, y) = (3.0 * r * (k % cols) as f64, 3.0 * r * (k / cols) as f64);
+        let id = 100 + (k as u64 * 2741 + 17) % n as u64;
+        csv.push_str(&format!("{x},{y},{r},{id}\n"));
+        want.push((id, x, y));
+    }
+    std::fs::write(tmp.path().join("grid.csv"), csv).unwrap();
+    let sc = tmp.path().join("grid.toml");
+    std::fs::write(
+        &sc,
+        r#"
+[simulation]
+dimension = 2
+duration = 1e-6
+timestep = 1e-7
+
+[materials.glass]
+young_modulus = 63e9
+poisson_ratio = 0.23
+density = 2500.0
+
+[[species]]
+name = "bead"
+shape = "disk"
+material = "glass"
+radius = 1e-3
+length = 2e-3
+
+[contact]
+model = "hertz"
+tangential = "none"
+
+[particles]
+file = "grid.csv"
+
+[output]
+vtk = false
+plots = false
+"#,
+    )
+    .unwrap();
+    let out = tmp.path().join("run");
+    let o = run(&["run", sc.to_str().unwrap(), "--out", out.to_str().unwrap(), "-q"]);
+    assert!(o.status.success(), "{}", text(&o));
+    let fin = grainwave_io::state::read(&out.join("state_final.csv"), 2).unwrap();
+    assert_eq!(fin.len(), n);
+    for (k, &(id, x, y)) in want.iter().enumerate() {
+        assert_eq!(
+            (fin.id[k], fin.pos[0][k], fin.pos[1][k]),
+            (id, x, y),
+            "row {k} of state_final.csv"
+        );
+    }
+}

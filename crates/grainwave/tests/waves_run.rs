@@ -573,3 +573,109 @@ plots = false
     assert!(!o.status.success());
     assert!(text(&o).contains("particles.list.1.mass"), "{}", text(&o));
 }
+
+#[test]
+fn an_accelerometer_follows_the_particle_with_its_id_not_its_row() {
+    // the state file's rows are (bead, body) with ids (1, 0): `particle = 0` is the body on
+    // row 1, so the record holds the momentum the body takes, ΔV = 2mv/(m + M) > 0, and the
+    // body's position (on row 0 it would be the bead's loss, −2Mv/(m + M))
+    let tmp = tempfile::tempdir().unwrap();
+    let (r_bead, r_body, v0) = (1e-3, 2e-3, 0.1);
+    let x_body = r_bead + r_body + 1e-5;
+    let vol = |r: f64| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
+    let (m, big_m) = (2500.0 * vol(r_bead), 2500.0 * vol(r_body));
+    std::fs::write(
+        tmp.path().join("pair.csv"),
+        format!("x,y,z,r,vx,vy,vz,id\n0,0,0,{r_bead},{v0},0,0,1\n{x_body},0,0,{r_body},0,0,0,0\n"),
+    )
+    .unwrap();
+    let sc = tmp.path().join("pair.toml");
+    std::fs::write(
+        &sc,
+        format!(
+            r#"
+[simulation]
+dimension = 3
+duration = 3e-4
+
+[materials.glass]
+young_modulus = 63e9
+poisson_ratio = 0.23
+density = 2500.0
+
+[[species]]
+name = "bead"
+shape = "sphere"
+material = "glass"
+radius = {r_bead}
+
+[contact]
+model = "hertz"
+tangential = "none"
+
+[particles]
+file = "pair.csv"
+
+[[sensors]]
+name = "body"
+kind = "accelerometer"
+particle = 0
+axis = [1.0, 0.0, 0.0]
+
+[record]
+rate = 1e7
+pre_samples = 100
+post_samples = 1500
+
+[output]
+vtk = false
+plots = false
+"#
+        ),
+    )
+    .unwrap();
+    let out = tmp.path().join("run");
+    let o = grainwave(&["run", sc.to_str().unwrap(), "--out", out.to_str().unwrap(), "-q"]);
+    assert!(o.status.success(), "{}", text(&o));
+    let rec =
+        grainwave_signal::read::read_record(&out.join("records/record_10000000Hz.npz"), &Default::default())
+            .unwrap();
+    assert_eq!(rec.sensor_positions_m, vec![[x_body, 0.0, 0.0]]);
+    let dv: f64 = rec.channels[0].iter().sum::<f64>() * rec.dt_s;
+    let expect = 2.0 * m * v0 / (m + big_m);
+    assert!(
+        (dv / expect - 1.0).abs() < 0.01,
+        "∫a dt = {dv} m/s, the body's 2mv/(m+M) = {expect} m/s"
+    );
+    // the final state keeps the rows and the ids
+    let fin = grainwave_io::state::read(&out.join("state_final.csv"), 3).unwrap();
+    assert_eq!(fin.id, [1, 0]);
+    assert!(
+        fin.vel[0][1] > 0.0 && fin.vel[0][0] < fin.vel[0][1],
+        "{:?}",
+        fin.vel
+    );
+    // an id no particle has is refused with the key and the ids there are
+    let bad = std::fs::read_to_string(&sc)
+        .unwrap()
+        .replace("particle = 0", "particle = 2");
+    std::fs::write(&sc, bad).unwrap();
+    let o = grainwave(&[
+        "run",
+        sc.to_str().unwrap(),
+        "--out",
+        tmp.path().join("bad").to_str().unwrap(),
+        "-q",
+    ]);
+    assert!(!o.status.success());
+    let raw = text(&o);
+    let t = raw
+        .split_whitespace()
+        .filter(|w| *w != "│")
+        .collect::<Vec<_>>()
+        .join(" ");
+    assert!(
+        t.contains("sensors.body.particle") && t.contains("no particle has id 2") && t.contains("0 to 1"),
+        "{t}"
+    );
+}

@@ -12,10 +12,11 @@ use crate::System;
 /// What a sensor measures.
 #[derive(Debug, Clone, PartialEq)]
 pub enum SensorKind<const D: usize> {
-    /// acceleration of particle `id` along `axis`
+    /// acceleration of the particle with id `id` along `axis`
     Particle {
-        /// particle id
-        id: u32,
+        /// the particle's id (`Particles::tag`: a state file's `id` column, else the input
+        /// index), not its slot or row
+        id: u64,
         /// unit axis
         axis: [f64; D],
     },
@@ -100,10 +101,20 @@ impl<const D: usize> Sensor<D> {
         let lift = |v: [f64; D]| -> [f64; 3] { std::array::from_fn(|c| if c < D { v[c] } else { 0.0 }) };
         let (members, position) = match &kind {
             SensorKind::Particle { id, .. } => {
-                let slot = p.id.iter().position(|x| x == id).ok_or_else(|| {
+                let slot = p.slot_of_tag(*id).ok_or_else(|| {
+                    let lo = p.tag.iter().copied().min().unwrap_or(0);
+                    let hi = p.tag.iter().copied().max().unwrap_or(0);
+                    let range = if hi - lo + 1 == p.len() as u64 {
+                        format!("the ids are {lo} to {hi}")
+                    } else {
+                        format!("the ids lie between {lo} and {hi}, not every number is one")
+                    };
                     crate::DemError::invalid(
                         format!("sensors.{name}.particle"),
-                        format!("no particle with id {id} (ids 0..{})", p.len()),
+                        format!(
+                            "no particle has id {id}; {range} ({} particles; a state file's `id` column gives them)",
+                            p.len()
+                        ),
                     )
                 })?;
                 (vec![slot], lift(p.position(slot)))

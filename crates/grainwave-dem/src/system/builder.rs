@@ -5,6 +5,7 @@ use crate::contact::{ContactLaws, NormalModel};
 use crate::forces::frictional::History;
 use crate::forces::{ContactRecord, ForceTotals};
 use crate::neighbor::NeighborList;
+use crate::particles::MAX_PARTICLE_ID;
 use crate::{DemError, Gravity, Integrator, Material, Particles, SimBox, Species, Wall};
 
 /// Builds a [`System`].
@@ -24,6 +25,10 @@ pub struct SystemBuilder<const D: usize> {
     numerical_damping: f64,
     skin: Option<f64>,
     record_contacts: bool,
+    /// the id the next added particle gets: one past the largest so far
+    next_tag: u64,
+    /// the slot of the last particle added, while it keeps the id it was given
+    last_auto: Option<usize>,
 }
 
 impl<const D: usize> Default for SystemBuilder<D> {
@@ -50,6 +55,8 @@ impl<const D: usize> SystemBuilder<D> {
             numerical_damping: 0.0,
             skin: None,
             record_contacts: false,
+            next_tag: 0,
+            last_auto: None,
         }
     }
 
@@ -60,6 +67,7 @@ impl<const D: usize> SystemBuilder<D> {
     }
 
     /// Adds a particle of species `s`; `mass` overrides the mass from shape and density.
+    /// Its id is one past the largest id so far (0, 1, 2, … when no id is set).
     pub fn add_particle(
         &mut self,
         pos: [f64; D],
@@ -72,7 +80,24 @@ impl<const D: usize> SystemBuilder<D> {
             let sp = &self.species[s as usize];
             sp.material.density_kg_m3 * sp.shape.volume(radius)
         });
-        self.particles.push(pos, vel, radius, m, s)
+        let k = self.particles.push(pos, vel, radius, m, s);
+        self.particles.set_tag(k, self.next_tag);
+        self.next_tag = self.next_tag.saturating_add(1);
+        self.last_auto = Some(k);
+        k
+    }
+
+    /// Gives particle `i` the id `tag` (e.g. a state file's `id` column); later particles
+    /// without one count on from the largest id. Ids must be unique and at most
+    /// [`MAX_PARTICLE_ID`]: [`SystemBuilder::build`] checks.
+    pub fn set_particle_id(&mut self, i: usize, tag: u64) -> &mut Self {
+        if self.last_auto.take() == Some(i) {
+            // the id just given to it is free again
+            self.next_tag -= 1;
+        }
+        self.particles.set_tag(i, tag);
+        self.next_tag = self.next_tag.max(tag.saturating_add(1));
+        self
     }
 
     /// Holds particle `i` fixed (it feels no force and does not move).
@@ -156,6 +181,7 @@ impl<const D: usize> SystemBuilder<D> {
 
     /// The particles added so far, mutable (to set velocities or rotation before the build).
     pub fn particles_mut(&mut self) -> &mut Particles<D> {
+        self.last_auto = None;
         &mut self.particles
     }
 
@@ -179,30 +205,47 @@ impl<const D: usize> SystemBuilder<D> {
         if p.is_empty() {
             return Err(DemError::invalid("particles", "the system has no particles"));
         }
+        if let Some((tag, a, b)) = p.duplicate_tag() {
+            return Err(DemError::invalid(
+                "particle ids",
+                format!(
+                    "id {tag} is given to two particles (input positions {a} and {b}, counting from 0): ids must be unique"
+                ),
+            ));
+        }
+        if let Some(i) = p.tag.iter().position(|&t| t > MAX_PARTICLE_ID) {
+            return Err(DemError::invalid(
+                "particle ids",
+                format!(
+                    "id {} is too large: ids are whole numbers from 0 to {MAX_PARTICLE_ID}",
+                    p.tag[i]
+                ),
+            ));
+        }
         for i in 0..p.len() {
             let r = p.radius[i];
             if !(r.is_finite() && r > 0.0) {
                 return Err(DemError::invalid(
-                    format!("particle {i} radius"),
+                    format!("particle {} radius", p.tag[i]),
                     format!("{r} m; it must be > 0"),
                 ));
             }
             if !(p.mass[i] > 0.0 && p.mass[i].is_finite()) {
                 return Err(DemError::invalid(
-                    format!("particle {i} mass"),
+                    format!("particle {} mass", p.tag[i]),
                     format!("{} kg; it must be > 0", p.mass[i]),
                 ));
             }
             let x = p.position(i);
             if x.iter().chain(p.velocity(i).iter()).any(|v| !v.is_finite()) {
                 return Err(DemError::invalid(
-                    format!("particle {i}"),
+                    format!("particle {}", p.tag[i]),
                     "position and velocity must be finite",
                 ));
             }
             if !self.simbox.contains(&x) {
                 return Err(DemError::invalid(
-                    format!("particle {i}"),
+                    format!("particle {}", p.tag[i]),
                     format!(
                         "position {x:?} m lies outside the box {:?}..{:?}",
                         self.simbox.lo, self.simbox.hi
@@ -212,14 +255,14 @@ impl<const D: usize> SystemBuilder<D> {
             for w in &self.walls {
                 if w.distance(&x) <= 0.0 {
                     return Err(DemError::invalid(
-                        format!("particle {i}"),
+                        format!("particle {}", p.tag[i]),
                         format!("its centre {x:?} m lies outside wall `{}`", w.name),
                     ));
                 }
             }
             if p.species[i] as usize >= self.species.len() {
                 return Err(DemError::invalid(
-                    format!("particle {i}"),
+                    format!("particle {}", p.tag[i]),
                     "unknown species index",
                 ));
             }
@@ -338,7 +381,7 @@ impl<const D: usize> SystemBuilder<D> {
         sys.compute_forces();
         if let Some((i, w)) = sys.totals.escaped {
             return Err(DemError::invalid(
-                format!("particle {i}"),
+                format!("particle {}", sys.particles.tag[i]),
                 format!("lies outside wall `{}`", sys.walls[w].name),
             ));
         }

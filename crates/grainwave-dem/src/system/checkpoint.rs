@@ -320,6 +320,8 @@ impl<const D: usize> System<D> {
         cp.arrays
             .insert("species".into(), CheckpointArray::U16(p.species.clone()));
         cp.put_u32("id", p.id.clone());
+        cp.arrays
+            .insert("particle_id".into(), CheckpointArray::U64(p.tag.clone()));
         cp.put_flag("rotation", p.rot.is_some());
         if let Some(r) = &p.rot {
             for k in 0..3 {

@@ -15,7 +15,7 @@ impl<const D: usize> System<D> {
         self.compute_forces();
         if let Some((i, w)) = self.totals.escaped {
             return Err(DemError::invalid(
-                format!("particle {}", self.particles.id[i]),
+                format!("particle {}", self.particles.tag[i]),
                 format!("lies outside wall `{}`", self.walls[w].name),
             ));
         }

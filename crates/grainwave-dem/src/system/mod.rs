@@ -348,7 +348,7 @@ impl<const D: usize> System<D> {
         if let Some((i, w)) = self.totals.escaped {
             return fail(format!(
                 "particle {} passed through wall `{}`",
-                self.particles.id[i], self.walls[w].name
+                self.particles.tag[i], self.walls[w].name
             ));
         }
         if self.totals.max_overlap_m > self.r_min {

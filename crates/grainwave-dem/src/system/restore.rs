@@ -130,7 +130,33 @@ impl<const D: usize> System<D> {
             p.inv_mass = cp.f64s("inv_mass", Some(n))?.to_vec();
             p.radius = radius;
             p.species = species;
-            p.id = cp.u32s("id", Some(n))?.to_vec();
+            let input = cp.u32s("id", Some(n))?.to_vec();
+            let mut seen = vec![false; n];
+            for &k in &input {
+                let k = k as usize;
+                if k >= n || std::mem::replace(&mut seen[k], true) {
+                    return Err(bad("id", format!("is not a permutation of 0..{n}")));
+                }
+            }
+            // the ids: the checkpoint's own (checkpoints of older versions have none: the
+            // scenario's, by input index)
+            p.tag = match cp.arrays.get("particle_id") {
+                Some(CheckpointArray::U64(v)) if v.len() == n => v.clone(),
+                Some(other) => {
+                    return Err(bad(
+                        "particle_id",
+                        format!("expected {n} uint64, found {} {}", other.len(), other.type_name()),
+                    ));
+                }
+                None => {
+                    let by_input: Vec<u64> = p.slots_in_input_order().iter().map(|&s| p.tag[s]).collect();
+                    input.iter().map(|&k| by_input[k as usize]).collect()
+                }
+            };
+            p.id = input;
+            if let Some((tag, _, _)) = p.duplicate_tag() {
+                return Err(bad("particle_id", format!("gives id {tag} to two particles")));
+            }
             if let Some(r) = p.rot.as_mut() {
                 for k in 0..3 {
                     let w = cp.f64s(&format!("angular_velocity_{}", AXES[k]), None)?;

@@ -499,7 +499,7 @@ pub const KEYS: &[KeyDoc] = &[
         "particles.file",
         "—",
         "none",
-        "A state file, relative to the scenario, by extension: .csv (header row x, y, z, r, vx, vy, vz, species, fixed; # comments), .npz (NumPy arrays position, radius, velocity, species, ...) or .data (LAMMPS data, atom_style sphere; type k = the k-th species unless the file names them). Without a [box], the box the file records (e.g. a compressed cell) is used."
+        "A state file, relative to the scenario, by extension: .csv (header row x, y, z, r, vx, vy, vz, species, fixed; # comments), .npz (NumPy arrays position, radius, velocity, species, ...) or .data (LAMMPS data, atom_style sphere; type k = the k-th species unless the file names them). Without a [box], the box the file records (e.g. a compressed cell) is used. Each particle keeps the id the file gives it (the CSV/.npz `id` column, LAMMPS atom-ID − 1; unique, ≥ 0); without ids they are 0, 1, 2, … in file order (docs/formats.md, \"Particle ids\")."
     ),
     k!(
         "particles.list.species",
@@ -536,6 +536,12 @@ pub const KEYS: &[KeyDoc] = &[
         "kg",
         "density × volume",
         "Explicit particle: its mass, e.g. an accelerometer's body (mass and size of the real sensor, several grains wide) read by a [[sensors]] accelerometer with `particle`."
+    ),
+    k!(
+        "particles.list.id",
+        "—",
+        "one past the largest id so far",
+        "Explicit particle: its id (a whole number ≥ 0, unique among all particles), the number `sensors.particle` and the outputs name it by. Without one, listed particles count on from the state file's largest id (0, 1, 2, … when there is no file)."
     ),
     k!(
         "prepare.seed",
@@ -795,7 +801,7 @@ pub const KEYS: &[KeyDoc] = &[
         "sensors.particle",
         "—",
         "none",
-        "Accelerometer: the particle's id (0-based, in file or list order)."
+        "Accelerometer: the id of the particle (not its row): the id its state file gives it (`id` column; LAMMPS atom-ID − 1) or `particles.list.id`; without ids, 0-based in input order (file rows, then the list, then generated particles)."
     ),
     k!(
         "sensors.position",

@@ -475,6 +475,9 @@ pub fn to_packing<const D: usize>(l: &Loaded, base_dir: &Path) -> Result<Packing
             let vel: [f64; D] = std::array::from_fn(|c| t.vel[c][i]);
             speed = speed.max(vel.iter().map(|x| x * x).sum::<f64>().sqrt());
             let k = b.add_particle(pos, vel, t.radius[i], sp, None);
+            if let Some(&id) = t.id.get(i) {
+                b.set_particle_id(k, id);
+            }
             if t.fixed.get(i).copied().unwrap_or(false) {
                 b.fix_particle(k);
             }
@@ -496,6 +499,7 @@ pub fn to_packing<const D: usize>(l: &Loaded, base_dir: &Path) -> Result<Packing
         }
         sources.push(format!("{} particles from {}", t.len(), path.display()));
     }
+    let file_particles = b.particles().len();
     for (i, p) in parts.list.iter().enumerate() {
         let key = format!("particles.list.{i}");
         let sp = species_index(p.species.as_deref(), &format!("{key}.species"))?;
@@ -516,7 +520,36 @@ pub fn to_packing<const D: usize>(l: &Loaded, base_dir: &Path) -> Result<Packing
         {
             return Err(l.error_at(&format!("{key}.mass"), format!("{m} kg; a mass must be positive")));
         }
+        if let Some(id) = p.id
+            && id > grainwave_dem::particles::MAX_PARTICLE_ID
+        {
+            return Err(l.error_at(
+                &format!("{key}.id"),
+                format!(
+                    "{id}: ids are whole numbers from 0 to {}",
+                    grainwave_dem::particles::MAX_PARTICLE_ID
+                ),
+            ));
+        }
+        if let Some(id) = p.id
+            && let Some(j) = b.particles().slot_of_tag(id)
+        {
+            return Err(l.error_at(
+                &format!("{key}.id"),
+                format!(
+                    "id {id} is taken (by {}): ids must be unique",
+                    if j < file_particles {
+                        format!("particle {j} of particles.file, counting rows from 0")
+                    } else {
+                        format!("particles.list.{}", j - file_particles)
+                    }
+                ),
+            ));
+        }
         let k = b.add_particle(pos, vel, r, sp, p.mass);
+        if let Some(id) = p.id {
+            b.set_particle_id(k, id);
+        }
         if p.fixed {
             b.fix_particle(k);
         }

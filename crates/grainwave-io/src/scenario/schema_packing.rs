@@ -174,13 +174,17 @@ pub struct ParticleEntry {
     /// mass [kg] (default: the species' density × volume), e.g. a buried sensor's body
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mass: Option<f64>,
+    /// the particle's id (default: one past the largest id so far)
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub id: Option<u64>,
 }
 
 /// `[particles]`: where the particles come from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct ParticlesSection {
-    /// a state file (CSV: x, y, z, r, vx, vy, vz, species), relative to the scenario
+    /// a state file (CSV: x, y, z, r, vx, vy, vz, species, id; `.npz`; LAMMPS data), relative
+    /// to the scenario; its `id` column gives the particles' ids
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub file: Option<String>,
     /// explicit particles

@@ -15,9 +15,10 @@ pub struct SensorSection {
     pub name: String,
     /// "accelerometer", "wall_force" or "stress"
     pub kind: SensorKindName,
-    /// accelerometer on one particle: its id (0-based, in file order)
+    /// accelerometer on one particle: its id (a state file's `id` column, else 0-based in
+    /// input order)
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub particle: Option<u32>,
+    pub particle: Option<u64>,
     /// accelerometer over a region, or the particle nearest to it: the point [m]
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub position: Option<Vec<f64>>,

@@ -1,6 +1,8 @@
 //! Particle state files in CSV: a header row naming the columns (`x, y, z, r, vx, vy, vz`,
 //! optionally `wx, wy, wz`, `species`, `fixed`, `id`, `mass`; `radius` is accepted for `r`),
-//! `#` comment lines anywhere, one particle per row. Errors name the file and line.
+//! `#` comment lines anywhere, one particle per row. Errors name the file and line. The
+//! `id` column holds unique whole numbers 0..=[`MAX_PARTICLE_ID`]; without it, particles are
+//! numbered in row order.
 //!
 //! grainwave writes a first comment line that records the box and time:
 //!
@@ -10,8 +12,9 @@
 //! ```
 //!
 //! Numbers are written in their shortest round-trip form, so a state reads back bit for bit.
-use super::{StateBox, StateTable, num};
+use super::{MAX_PARTICLE_ID, StateBox, StateTable, num};
 use crate::{IoError, atomic};
+use std::collections::HashMap;
 use std::io::Write;
 use std::path::Path;
 
@@ -107,6 +110,7 @@ pub fn parse_csv(text: &str, dim: usize) -> Result<StateTable, String> {
     t.pos = vec![Vec::new(); dim];
     t.vel = vec![Vec::new(); dim];
     t.omega = vec![Vec::new(); if w_idx.iter().any(|w| w.is_some()) { 3 } else { 0 }];
+    let mut id_line: HashMap<u64, usize> = HashMap::new();
     for (ln, line) in lines {
         let cells: Vec<&str> = line.split(',').map(|c| c.trim()).collect();
         if cells.len() != cols.len() {
@@ -174,13 +178,24 @@ pub fn parse_csv(text: &str, dim: usize) -> Result<StateTable, String> {
                 .push(matches!(cells[i].to_lowercase().as_str(), "1" | "true" | "yes"));
         }
         if let Some(i) = id_idx {
-            t.id.push(cells[i].parse().map_err(|_| {
-                format!(
-                    "line {}, column `id`: `{}` is not a whole number ≥ 0",
-                    ln + 1,
-                    cells[i]
-                )
-            })?);
+            let id = cells[i]
+                .parse::<u64>()
+                .ok()
+                .filter(|&v| v <= MAX_PARTICLE_ID)
+                .ok_or_else(|| {
+                    format!(
+                        "line {}, column `id`: `{}` is not a particle id (a whole number from 0 to {MAX_PARTICLE_ID})",
+                        ln + 1,
+                        cells[i]
+                    )
+                })?;
+            if let Some(first) = id_line.insert(id, ln + 1) {
+                return Err(format!(
+                    "line {}, column `id`: id {id} is already the id of line {first}; ids must be unique",
+                    ln + 1
+                ));
+            }
+            t.id.push(id);
         }
         if let Some(i) = m_idx {
             let m = num(i)?;

@@ -28,7 +28,9 @@
 //!   density = m/(4/3πR³) and reads m back the same way. A trailing `# fixed` marks a
 //!   particle grainwave holds fixed.
 //! - Velocities: `atom-ID vx vy vz ωx ωy ωz`.
-//! - Atom ids: LAMMPS id = grainwave id + 1 (LAMMPS ids start at 1).
+//! - Atom ids: LAMMPS atom-ID = grainwave particle id + 1 (LAMMPS ids start at 1, grainwave's
+//!   at 0), both ways, so ids 30, 10, 20 read as particles 29, 9, 19 and are written back as
+//!   30, 10, 20; an atom-ID given twice is an error naming the line.
 //! - Types: type k is the k-th species; grainwave writes the names in a comment on the
 //!   `atom types` line and reads them from there or from an `Atom Type Labels` section.
 //!   Without names, type k maps to the scenario's k-th `[[species]]`.
@@ -38,7 +40,7 @@
 //!
 //! `Masses` and `Pair Coeffs` sections are skipped; bonds, triclinic boxes and other atom
 //! styles are refused with a message naming the line.
-use super::{StateBox, StateTable, num};
+use super::{MAX_PARTICLE_ID, StateBox, StateTable, num};
 use crate::{IoError, atomic};
 use std::collections::HashMap;
 use std::io::Write;
@@ -398,8 +400,14 @@ pub fn parse_data(text: &str, dim: usize) -> Result<StateTable, String> {
                 tok[q]
                     .parse::<u64>()
                     .ok()
-                    .filter(|&v| v >= 1)
-                    .ok_or_else(|| format!("line {rl}: atom-ID `{}` is not a whole number ≥ 1", tok[q]))
+                    .filter(|&v| (1..=MAX_PARTICLE_ID + 1).contains(&v))
+                    .ok_or_else(|| {
+                        format!(
+                            "line {rl}: atom-ID `{}` is not a whole number from 1 to {}",
+                            tok[q],
+                            MAX_PARTICLE_ID + 1
+                        )
+                    })
             };
             match body {
                 "Atoms" => {

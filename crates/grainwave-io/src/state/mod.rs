@@ -19,6 +19,8 @@ pub mod system;
 use crate::IoError;
 use std::path::Path;
 
+pub use grainwave_dem::particles::MAX_PARTICLE_ID;
+
 /// The box of a state, when the file records it.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct StateBox {
@@ -48,7 +50,8 @@ pub struct StateTable {
     pub omega: Vec<Vec<f64>>,
     /// numeric type per particle, 1-based (LAMMPS atom types without labels)
     pub types: Vec<u32>,
-    /// particle ids, when the file has them
+    /// particle ids, when the file has them: unique, 0..=[`MAX_PARTICLE_ID`] (a LAMMPS
+    /// atom-ID minus 1); without them particle i of the file has id i
     pub id: Vec<u64>,
     /// masses [kg], when the file gives them
     pub mass: Vec<f64>,
@@ -172,6 +175,18 @@ impl StateTable {
                 return Err(format!("`{what}` has {len} values for {n} particles"));
             }
         }
+        if let Some(i) = self.id.iter().position(|&k| k > MAX_PARTICLE_ID) {
+            return Err(format!(
+                "particle {i} has id {}; ids are whole numbers from 0 to {MAX_PARTICLE_ID}",
+                self.id[i]
+            ));
+        }
+        if let Some((a, b)) = first_duplicate(&self.id) {
+            return Err(format!(
+                "particles {a} and {b} (counting from 0) have the same id {}; ids must be unique",
+                self.id[a]
+            ));
+        }
         if let Some(b) = &self.simbox {
             if b.lo.len() != d || b.hi.len() != d {
                 return Err(format!(
@@ -203,6 +218,17 @@ impl StateTable {
         }
         out
     }
+}
+
+/// The first two positions (ascending) holding the same value, if any.
+pub(crate) fn first_duplicate(v: &[u64]) -> Option<(usize, usize)> {
+    let mut seen = std::collections::HashMap::with_capacity(v.len());
+    for (i, &k) in v.iter().enumerate() {
+        if let Some(first) = seen.insert(k, i) {
+            return Some((first, i));
+        }
+    }
+    None
 }
 
 /// A state file format.

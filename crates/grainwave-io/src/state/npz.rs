@@ -10,7 +10,7 @@
 //! | `species` | (N,) | int64 | index into `species_names` (optional) |
 //! | `species_names` | (S,) | str | the species table (optional) |
 //! | `fixed` | (N,) | bool | held fixed (optional) |
-//! | `id` | (N,) | int64 | particle ids (optional) |
+//! | `id` | (N,) | int64 | particle ids (optional; unique, ≥ 0; without it particle i has id i) |
 //! | `mass` | (N,) | float64 | masses [kg] (optional) |
 //! | `box_lo`, `box_hi` | (D,) | float64 | box corners [m] (optional) |
 //! | `periodic` | (D,) | bool | periodic axes (optional) |
@@ -19,7 +19,7 @@
 //!
 //! Only `position` and `radius` are required when reading; numeric arrays of any dtype are
 //! accepted. Errors name the array and the particle.
-use super::{StateBox, StateTable};
+use super::{MAX_PARTICLE_ID, StateBox, StateTable};
 use crate::IoError;
 use crate::npy::{NpyArray, NpyData};
 use crate::npz::NpzWriter;
@@ -110,6 +110,56 @@ fn numbers(arrays: &BTreeMap<String, NpyArray>, name: &str) -> Result<Option<Sha
     Ok(Some((a.shape.clone(), v)))
 }
 
+/// The `id` array as ids: integers (any integer dtype, or floats with whole values below
+/// 2^53), each in 0..=[`MAX_PARTICLE_ID`], unique; the error names the particle.
+fn ids(a: &NpyArray, n: usize) -> Result<Vec<u64>, String> {
+    let bad = |i: usize, v: String| {
+        format!("`id` of particle {i} is {v}; ids are whole numbers from 0 to {MAX_PARTICLE_ID}")
+    };
+    let signed = |v: &mut dyn Iterator<Item = i64>| -> Result<Vec<u64>, String> {
+        v.enumerate()
+            .map(|(i, k)| u64::try_from(k).map_err(|_| bad(i, k.to_string())))
+            .collect()
+    };
+    let out: Vec<u64> = match &a.data {
+        NpyData::I64(v) => signed(&mut v.iter().copied())?,
+        NpyData::I32(v) => signed(&mut v.iter().map(|&k| k as i64))?,
+        NpyData::I16(v) => signed(&mut v.iter().map(|&k| k as i64))?,
+        NpyData::I8(v) => signed(&mut v.iter().map(|&k| k as i64))?,
+        NpyData::U64(v) => v.clone(),
+        NpyData::U32(v) => v.iter().map(|&k| k as u64).collect(),
+        NpyData::U16(v) => v.iter().map(|&k| k as u64).collect(),
+        NpyData::U8(v) => v.iter().map(|&k| k as u64).collect(),
+        NpyData::F64(_) | NpyData::F32(_) => {
+            let v = a.to_f64().unwrap_or_default();
+            v.iter()
+                .enumerate()
+                .map(|(i, &x)| {
+                    if x >= 0.0 && x.fract() == 0.0 && x < 9_007_199_254_740_992.0 {
+                        Ok(x as u64)
+                    } else {
+                        Err(bad(i, x.to_string()))
+                    }
+                })
+                .collect::<Result<_, _>>()?
+        }
+        other => return Err(format!("array `id` holds {}, not integers", other.dtype_name())),
+    };
+    if out.len() != n {
+        return Err(format!("`id` has {} values for {n} particles", out.len()));
+    }
+    if let Some(i) = out.iter().position(|&k| k > MAX_PARTICLE_ID) {
+        return Err(bad(i, out[i].to_string()));
+    }
+    if let Some((i, j)) = super::first_duplicate(&out) {
+        return Err(format!(
+            "`id`: particles {i} and {j} (counting from 0) both have id {}; ids must be unique",
+            out[i]
+        ));
+    }
+    Ok(out)
+}
+
 /// Builds the table from the arrays of an archive.
 pub fn from_arrays(arrays: &BTreeMap<String, NpyArray>, dim: usize) -> Result<StateTable, String> {
     let found = || arrays.keys().cloned().collect::<Vec<_>>().join(", ");
@@ -196,8 +246,8 @@ pub fn from_arrays(arrays: &BTreeMap<String, NpyArray>, dim: usize) -> Result<St
                 .collect(),
         };
     }
-    if let Some((_, v)) = numbers(arrays, "id")? {
-        t.id = v.iter().map(|&x| x as u64).collect();
+    if let Some(a) = arrays.get("id") {
+        t.id = ids(a, n)?;
     }
     if let Some((_, v)) = numbers(arrays, "mass")? {
         t.mass = cols("mass", &v, 1)?.remove(0);

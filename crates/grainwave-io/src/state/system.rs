@@ -1,41 +1,51 @@
-//! A [`StateTable`] from an engine [`System`]: the particles, the species table, the box
-//! (open axes take the extent of the walls or particles, see
+//! A [`StateTable`] from an engine [`System`]: the particles in input order with their ids,
+//! the species table, the box (open axes take the extent of the walls or particles, see
 //! [`grainwave_dem::prepare::cell::Cell`]) and the time.
 use super::{StateBox, StateTable};
 use grainwave_dem::System;
 use grainwave_dem::prepare::cell::Cell;
 
 /// The state of `sys`, with every column (masses included, for the LAMMPS format).
+///
+/// Rows are in input order (the order the particles were read or added, whatever order the
+/// engine keeps them in, e.g. along a Hilbert curve), and `id` is each particle's id, so a
+/// state file read into a system and written back keeps its rows and ids.
 pub fn table<const D: usize>(sys: &System<D>) -> StateTable {
     let p = &sys.particles;
-    let n = p.len();
+    let rows = p.slots_in_input_order();
     let cell = Cell::of(sys);
     let b = &sys.simbox;
     let bound = |v: f64, alt: f64| if v.is_finite() { v } else { alt };
+    let col = |v: &[f64]| -> Vec<f64> { rows.iter().map(|&i| v[i]).collect() };
     StateTable {
         // periodic axes wrapped into the box, so that every format holds the same numbers
         pos: (0..D)
-            .map(|c| p.pos[c].iter().map(|&x| b.wrap(c, x)).collect())
+            .map(|c| rows.iter().map(|&i| b.wrap(c, p.pos[c][i])).collect())
             .collect(),
-        vel: (0..D).map(|c| p.vel[c].clone()).collect(),
-        radius: p.radius.clone(),
-        species: p
-            .species
+        vel: (0..D).map(|c| col(&p.vel[c])).collect(),
+        radius: col(&p.radius),
+        species: rows
             .iter()
-            .map(|&s| sys.species[s as usize].name.clone())
+            .map(|&i| sys.species[p.species[i] as usize].name.clone())
             .collect(),
-        fixed: (0..n).map(|i| p.inv_mass[i] == 0.0).collect(),
+        fixed: rows.iter().map(|&i| p.inv_mass[i] == 0.0).collect(),
         omega: match &p.rot {
             Some(r) => r
                 .omega
                 .iter()
-                .map(|w| if w.len() == n { w.clone() } else { vec![0.0; n] })
+                .map(|w| {
+                    if w.len() == rows.len() {
+                        col(w)
+                    } else {
+                        vec![0.0; rows.len()]
+                    }
+                })
                 .collect(),
             None => Vec::new(),
         },
         types: Vec::new(),
-        id: p.id.iter().map(|&k| k as u64).collect(),
-        mass: p.mass.clone(),
+        id: rows.iter().map(|&i| p.tag[i]).collect(),
+        mass: col(&p.mass),
         species_names: sys.species.iter().map(|s| s.name.clone()).collect(),
         simbox: Some(StateBox {
             lo: (0..D).map(|c| bound(b.lo[c], cell.lo[c])).collect(),

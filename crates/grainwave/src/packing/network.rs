@@ -28,7 +28,7 @@ pub fn write_network_frame<const D: usize>(
             writeln!(
                 w,
                 "{},{},{},{},{},{},{}",
-                p.id[i],
+                p.tag[i],
                 num(g(&p.pos, i, 0)),
                 num(g(&p.pos, i, 1)),
                 num(g(&p.pos, i, 2)),

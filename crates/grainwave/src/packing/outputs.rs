@@ -60,7 +60,7 @@ impl<const D: usize> Observer<D> for VtkFrames {
             return Ok(());
         };
         let (pts, vel, omega, species) = frame_data(sys);
-        let ids: Vec<i64> = sys.particles.id.iter().map(|&i| i as i64).collect();
+        let ids: Vec<i64> = sys.particles.tag.iter().map(|&i| i as i64).collect();
         let data = grainwave_io::vtk::PolyData::new(&pts)
             .point_scalar("radius", &sys.particles.radius)
             .point_vector("velocity", &vel)
@@ -111,7 +111,8 @@ pub fn resolved_scenario<const D: usize>(o: &Outcome<D>) -> String {
     out
 }
 
-/// Writes the particle state as CSV (the layout `[particles] file` reads).
+/// Writes the particle state as CSV (the layout `[particles] file` reads), in input order
+/// with each particle's id, so that reading it back keeps every particle's identity.
 pub fn write_state<const D: usize>(sys: &System<D>, path: &Path) -> Result<(), IoError> {
     let p = &sys.particles;
     let axes = ["x", "y", "z"];
@@ -130,7 +131,7 @@ pub fn write_state<const D: usize>(sys: &System<D>, path: &Path) -> Result<(), I
             p.len()
         )?;
         writeln!(w, "{}", header.join(","))?;
-        for i in 0..p.len() {
+        for i in p.slots_in_input_order() {
             let mut cells: Vec<String> = (0..D).map(|c| num(p.pos[c][i])).collect();
             cells.push(num(p.radius[i]));
             cells.extend((0..D).map(|c| num(p.vel[c][i])));
@@ -143,7 +144,7 @@ pub fn write_state<const D: usize>(sys: &System<D>, path: &Path) -> Result<(), I
             } else {
                 "0".into()
             });
-            cells.push(p.id[i].to_string());
+            cells.push(p.tag[i].to_string());
             writeln!(w, "{}", cells.join(","))?;
         }
         Ok(())

@@ -101,7 +101,7 @@ pub fn build_sensors<const D: usize>(l: &Loaded, sys: &System<D>) -> Result<Vec<
                             })
                             .expect("particles exist");
                         SensorKind::Particle {
-                            id: pp.id[i],
+                            id: pp.tag[i],
                             axis: ax,
                         }
                     }
