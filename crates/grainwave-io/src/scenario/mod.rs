@@ -7,6 +7,7 @@
 pub mod chain;
 pub mod contact;
 pub mod error;
+mod ids;
 pub mod keys;
 pub mod locate;
 pub mod overrides;

@@ -520,31 +520,8 @@ pub fn to_packing<const D: usize>(l: &Loaded, base_dir: &Path) -> Result<Packing
         {
             return Err(l.error_at(&format!("{key}.mass"), format!("{m} kg; a mass must be positive")));
         }
-        if let Some(id) = p.id
-            && id > grainwave_dem::particles::MAX_PARTICLE_ID
-        {
-            return Err(l.error_at(
-                &format!("{key}.id"),
-                format!(
-                    "{id}: ids are whole numbers from 0 to {}",
-                    grainwave_dem::particles::MAX_PARTICLE_ID
-                ),
-            ));
-        }
-        if let Some(id) = p.id
-            && let Some(j) = b.particles().slot_of_tag(id)
-        {
-            return Err(l.error_at(
-                &format!("{key}.id"),
-                format!(
-                    "id {id} is taken (by {}): ids must be unique",
-                    if j < file_particles {
-                        format!("particle {j} of particles.file, counting rows from 0")
-                    } else {
-                        format!("particles.list.{}", j - file_particles)
-                    }
-                ),
-            ));
+        if let Some(id) = p.id {
+            super::ids::check_list_id(l, &b, &key, id, file_particles)?;
         }
         let k = b.add_particle(pos, vel, r, sp, p.mass);
         if let Some(id) = p.id {
