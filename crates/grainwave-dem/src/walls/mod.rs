@@ -190,11 +190,18 @@ impl<const D: usize> Wall<D> {
         }
     }
 
-    /// Kinetic and gravitational energy of a free wall [J] (0 for other walls).
+    /// Kinetic and potential energy of a free wall [J] (0 for other walls): gravity's and
+    /// that of its constant extra force, −F·x.
     pub fn body_energy(&self, g: &[f64; D]) -> f64 {
         match &self.motion {
-            WallMotion::Free { mass_kg, .. } => {
-                0.5 * mass_kg * self.speed_n * self.speed_n - mass_kg * vector::dot(g, &self.point)
+            WallMotion::Free {
+                mass_kg,
+                external_force_n,
+                ..
+            } => {
+                0.5 * mass_kg * self.speed_n * self.speed_n
+                    - mass_kg * vector::dot(g, &self.point)
+                    - vector::dot(external_force_n, &self.point)
             }
             _ => 0.0,
         }
