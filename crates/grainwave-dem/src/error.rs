@@ -46,7 +46,7 @@ pub enum DemError {
         /// simulated time [s]
         time_s: f64,
         /// the particle's id
-        id: u32,
+        id: u64,
         /// how far it moved in the step [m]
         travel_m: f64,
         /// its speed [m/s]

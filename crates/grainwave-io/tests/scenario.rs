@@ -663,6 +663,6 @@ fn scenario_doc_is_current() {
     let have = std::fs::read_to_string(&path).unwrap_or_default();
     assert!(
         have == want,
-        "docs/scenario.md is stale: run GRAINWAVE_UPDATE_DOCS=1 cargo test -p grainwave-io scenario_doc"
+        "docs/scenario.md is stale: run GRAINWAVE_UPDATE_DOCS=1 cargo test --release -p grainwave-io scenario_doc"
     );
 }

@@ -401,7 +401,7 @@ impl<const D: usize> System<D> {
             Some((i, frac)) => Err(DemError::TooFast {
                 step: self.step_count + 1,
                 time_s: (self.step_count + 1) as f64 * dt,
-                id: p.id[i],
+                id: p.tag[i],
                 travel_m: frac * p.radius[i],
                 speed_m_s: frac * p.radius[i] / dt,
                 radius_m: p.radius[i],
@@ -413,14 +413,14 @@ impl<const D: usize> System<D> {
 
     /// The largest overlap now, relative to the smaller radius of its pair: (first id, the
     /// other id or the wall's name, overlap [m], the smaller radius [m]).
-    pub fn largest_overlap(&self) -> Option<(u32, String, f64, f64)> {
+    pub fn largest_overlap(&self) -> Option<(u64, String, f64, f64)> {
         let (l, il) = (
             self.simbox.periodic_lengths(),
             self.simbox.inverse_periodic_lengths(),
         );
         let (p, list) = (&self.particles, &self.neighbors.pairs);
-        let mut best: Option<(u32, String, f64, f64)> = None;
-        let mut see = |a: u32, b: String, ov: f64, r: f64| {
+        let mut best: Option<(u64, String, f64, f64)> = None;
+        let mut see = |a: u64, b: String, ov: f64, r: f64| {
             if ov > 0.0 && best.as_ref().is_none_or(|x| ov / r > x.2 / x.3) {
                 best = Some((a, b, ov, r));
             }
@@ -432,10 +432,10 @@ impl<const D: usize> System<D> {
                     .map(|c| crate::simbox::min_image(p.pos[c][i] - p.pos[c][j], l[c], il[c]).powi(2))
                     .sum();
                 let ov = p.radius[i] + p.radius[j] - r2.sqrt();
-                let (a, b) = if p.id[i] < p.id[j] { (i, j) } else { (j, i) };
+                let (a, b) = if p.tag[i] < p.tag[j] { (i, j) } else { (j, i) };
                 see(
-                    p.id[a],
-                    format!("particle {}", p.id[b]),
+                    p.tag[a],
+                    format!("particle {}", p.tag[b]),
                     ov,
                     p.radius[i].min(p.radius[j]),
                 );
@@ -446,7 +446,7 @@ impl<const D: usize> System<D> {
                 let i = i as usize;
                 let dist: f64 = (0..D).map(|c| (w.point[c] - p.pos[c][i]) * w.normal[c]).sum();
                 see(
-                    p.id[i],
+                    p.tag[i],
                     format!("wall `{}`", w.name),
                     p.radius[i] - dist,
                     p.radius[i],

@@ -432,7 +432,7 @@ pub const KEYS: &[KeyDoc] = &[
         "walls.force",
         "N",
         "0",
-        "Extra constant force on a free wall (weights on a top plate)."
+        "Extra constant force on a free wall (weights on a top plate; a confining pressure × the face area, pointing in, holds a packing at that pressure); its potential −F·x is in the energy ledger."
     ),
     k!(
         "walls.speed",
