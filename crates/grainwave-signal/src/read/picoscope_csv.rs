@@ -29,6 +29,17 @@ where
 
 /// Reads a PicoScope text export. `default_unit` is used for channels without a unit.
 pub fn read(path: &Path, bytes: &[u8], default_unit: &str) -> Result<SensorRecord> {
+    if let Some(at) = text::binary_byte(bytes) {
+        return Err(SignalError::file_help(
+            path,
+            None,
+            format!(
+                "this is not a PicoScope text export: the file holds binary data (byte 0x{:02X} at offset {at})",
+                bytes[at]
+            ),
+            "a PicoScope text export (.csv/.txt) is a name row (Time,Channel A,...), a unit row ((ms),(V),...) and one row of numbers per sample; MATLAB exports need the .mat extension",
+        ));
+    }
     let content = text::decode(bytes);
     parse(path, &content, default_unit)
 }
@@ -94,13 +105,15 @@ pub fn parse(path: &Path, content: &str, default_unit: &str) -> Result<SensorRec
             pending = Some((ln, l));
         } else {
             if cells.len() != names.len() {
-                return Err(err(
+                return Err(SignalError::file_help(
+                    path,
                     Some(ln),
                     format!(
-                        "the unit row has {} cells, the name row {}",
+                        "the unit row has {} cells, the name row {}: not a PicoScope export as written",
                         cells.len(),
                         names.len()
                     ),
+                    "a PicoScope export's second row gives one unit per column of the first, e.g. `Time,Channel A` then `(ms),(V)`",
                 ));
             }
             for (u, c) in unit_texts.iter_mut().zip(cells.iter()) {
@@ -228,24 +241,8 @@ pub fn parse(path: &Path, content: &str, default_unit: &str) -> Result<SensorRec
         }
         over_count[j] = over[j].len();
     }
+    check_time_column(path, &t, &line_of)?;
     let dt = (t[n - 1] - t[0]) / (n - 1) as f64;
-    if !(dt.is_finite() && dt > 0.0) {
-        return Err(err(None, "the time column does not increase".to_string()));
-    }
-    // uniform sampling check
-    for (i, &ti) in t.iter().enumerate() {
-        let expect = t[0] + i as f64 * dt;
-        if (ti - expect).abs() > 0.01 * dt + 1e-12 {
-            return Err(SignalError::file_help(
-                path,
-                Some(line_of[i] as usize),
-                format!(
-                    "the time column is not uniformly sampled: {ti:e} s, {expect:e} s expected for dt = {dt:e} s"
-                ),
-                "export one capture per file, with no gaps or repeated rows",
-            ));
-        }
-    }
     let n_pre = ((-t[0] / dt).round().max(0.0) as usize).min(n);
     let mut rec = SensorRecord {
         t_s: t,
@@ -256,11 +253,87 @@ pub fn parse(path: &Path, content: &str, default_unit: &str) -> Result<SensorRec
         n_pretrigger: n_pre,
         sensor_positions_m: vec![],
         start_unix_s: None,
+        start_simulated_s: None,
         over_range: over_count,
     };
     rec.validate().map_err(|m| err(None, m))?;
     rec.start_unix_s = None;
     Ok(rec)
+}
+
+/// Checks that the time column increases uniformly, and names the row that breaks it: a row
+/// out of order (the time goes back, or jumps ahead and back), a repeated row, or a gap.
+///
+/// Rows are compared with their neighbours through the median spacing, so one bad row is
+/// blamed where it is, not where the mean spacing of the whole column first drifts by 1 %.
+fn check_time_column(path: &Path, t: &[f64], line_of: &[u32]) -> Result<()> {
+    let n = t.len();
+    let line = |i: usize| line_of[i] as usize;
+    let help = "export one capture per file, with the rows in time order and no gaps or repeated rows";
+    // 1. the time must increase from row to row
+    if let Some(i) = (1..n).find(|&i| t[i] <= t[i - 1]) {
+        // blame the row that does not fit its neighbours: i − 1 when it jumped ahead
+        let bad = if i >= 2 && t[i] > t[i - 2] { i - 1 } else { i };
+        let msg = if t[i] == t[i - 1] {
+            format!(
+                "the time {:e} s repeats (lines {} and {})",
+                t[i],
+                line(i - 1),
+                line(i)
+            )
+        } else {
+            // where the row belongs among the others (in order when only this row is not)
+            let rest: Vec<usize> = (0..n).filter(|&j| j != bad).collect();
+            let place = match rest.partition_point(|&j| t[j] < t[bad]) {
+                0 => "before the first row".to_string(),
+                k if k == rest.len() => format!("after line {}", line(rest[k - 1])),
+                k => format!("between lines {} and {}", line(rest[k - 1]), line(rest[k])),
+            };
+            format!(
+                "the rows are out of order: the time {:e} s of line {} is not between its neighbours' (its place is {place})",
+                t[bad],
+                line(bad)
+            )
+        };
+        return Err(SignalError::file_help(path, Some(line(bad)), msg, help));
+    }
+    // 2. every spacing near the median spacing (gaps, uneven rows); 5 % tolerates the
+    //    rounding that the uniform-axis check below (1 % of a sample per row) allows
+    //    between two rows
+    let mut d: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+    let mid = d.len() / 2;
+    let median = *d.select_nth_unstable_by(mid, f64::total_cmp).1;
+    for i in 1..n {
+        let step = t[i] - t[i - 1];
+        if (step - median).abs() > 0.05 * median + 5e-12 {
+            return Err(SignalError::file_help(
+                path,
+                Some(line(i)),
+                format!(
+                    "the time column is not uniformly sampled: {step:.6e} s from line {} to line {}, the other rows {median:.6e} s apart",
+                    line(i - 1),
+                    line(i)
+                ),
+                help,
+            ));
+        }
+    }
+    // 3. no slow drift: every time within 1 % of a sample of the uniform axis
+    let dt = (t[n - 1] - t[0]) / (n - 1) as f64;
+    for (i, &ti) in t.iter().enumerate() {
+        let expect = t[0] + i as f64 * dt;
+        if (ti - expect).abs() > 0.01 * dt + 1e-12 {
+            return Err(SignalError::file_help(
+                path,
+                Some(line(i)),
+                format!(
+                    "the time column is not uniformly sampled: {ti:e} s, {expect:e} s expected for dt = {dt:e} s"
+                ),
+                help,
+            ));
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]
@@ -322,6 +395,84 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("uniform"), "{e}");
+    }
+
+    /// A 300-row export in µs (row k, at line k + 4, holds k µs), changed by `f`.
+    fn rows(f: impl FnOnce(&mut Vec<String>)) -> String {
+        let mut r: Vec<String> = (0..300).map(|k| format!("{k},{}", k % 7)).collect();
+        f(&mut r);
+        format!("Time,A\n(us),(V)\n\n{}\n", r.join("\n"))
+    }
+
+    fn error_of(text: &str) -> String {
+        parse(p(), text, "V").unwrap_err().to_string()
+    }
+
+    #[test]
+    fn a_row_out_of_order_is_blamed_where_it_is() {
+        parse(p(), &rows(|_| {}), "V").unwrap();
+        // the row of line 201 moved to the end of the file
+        let e = error_of(&rows(|r| {
+            let x = r.remove(197);
+            r.push(x);
+        }));
+        assert!(
+            e.contains("line 303") && e.contains("out of order") && e.contains("between lines 200 and 201"),
+            "{e}"
+        );
+        // lines 201 and 202 swapped
+        let e = error_of(&rows(|r| r.swap(197, 198)));
+        assert!(e.contains("line 201") && e.contains("out of order"), "{e}");
+        // line 201 holds a time from further on, or from earlier
+        let e = error_of(&rows(|r| r[197] = "250,0".into()));
+        assert!(e.contains("line 201") && e.contains("out of order"), "{e}");
+        let e = error_of(&rows(|r| r[197] = "50,0".into()));
+        assert!(e.contains("line 201") && e.contains("out of order"), "{e}");
+        // a repeated row
+        let e = error_of(&rows(|r| r.insert(198, r[197].clone())));
+        assert!(e.contains("repeats (lines 201 and 202)"), "{e}");
+    }
+
+    #[test]
+    fn a_missing_row_is_blamed_where_it_is() {
+        let e = error_of(&rows(|r| {
+            r.remove(197);
+        }));
+        assert!(
+            e.contains("line 201") && e.contains("from line 200 to line 201") && e.contains("uniformly"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn binary_data_is_not_a_picoscope_export() {
+        // deterministic junk bytes with commas and line ends among them
+        let mut x: u32 = 12345;
+        let junk: Vec<u8> = (0..4000)
+            .map(|i| {
+                x = x.wrapping_mul(1_103_515_245).wrapping_add(12345);
+                match i % 37 {
+                    5 | 17 => b',',
+                    30 => b'\n',
+                    _ => (x >> 16) as u8,
+                }
+            })
+            .collect();
+        let e = read(p(), &junk, "V").unwrap_err().to_string();
+        assert!(
+            e.contains("not a PicoScope text export") && e.contains("binary"),
+            "{e}"
+        );
+        let e = read(p(), b"\x89PNG\r\n\x1a\n\0\0\0\rIHDR", "V")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("x.csv") && e.contains("byte 0x1A at offset 6"), "{e}");
+        // text that is not an export either
+        let e = error_of("Time,A,B\nsome,words\n");
+        assert!(
+            e.contains("line 2") && e.contains("not a PicoScope export"),
+            "{e}"
+        );
     }
 
     #[test]

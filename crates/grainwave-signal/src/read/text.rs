@@ -12,6 +12,15 @@ pub fn decode(bytes: &[u8]) -> String {
     }
 }
 
+/// The offset of the first byte that no text export holds (NUL or another control
+/// character but tab, LF, CR and form feed) in the first 64 KiB, or `None` for text.
+pub fn binary_byte(bytes: &[u8]) -> Option<usize> {
+    bytes
+        .iter()
+        .take(64 * 1024)
+        .position(|&b| (b < 0x20 && !matches!(b, b'\t' | b'\n' | b'\r' | 0x0C)) || b == 0x7F)
+}
+
 /// The delimiter of a header line: tab, then `;`, then `,`.
 pub fn sniff_delimiter(line: &str) -> char {
     if line.contains('\t') {
