@@ -157,6 +157,7 @@ pub fn select(results: Vec<RecordResult>, cfg: &TofConfig) -> Vec<RecordResult> 
         .filter(|r| {
             ranges.is_empty()
                 || r.record_start_unix_s
+                    .or(r.record_start_simulated_s)
                     .is_some_and(|t| ranges.iter().any(|(a, b)| t >= *a && t <= *b))
         })
         .filter(|r| {

@@ -335,6 +335,16 @@ impl TofConfig {
                 "name exactly two channels, near sensor first, e.g. [\"A\", \"B\"]",
             );
         }
+        if s.channels.len() == 2 && s.channels[0].trim().eq_ignore_ascii_case(s.channels[1].trim()) {
+            return bad(
+                "sensors.channels",
+                format!(
+                    "the same channel twice (`{}`, `{}`): the time of flight needs two sensors",
+                    s.channels[0], s.channels[1]
+                ),
+                "name the near sensor's channel, then the far one's, e.g. [\"A\", \"B\"]",
+            );
+        }
         if let Some(d) = s.distance_m
             && !(d.is_finite() && d > 0.0)
         {
@@ -630,6 +640,17 @@ mod tests {
             e.contains("lab/tof.toml") && e.contains("line 4") && e.contains("sensitivity_v_per_m_s2"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn the_same_channel_twice_is_refused() {
+        let e = TofConfig::parse(
+            Path::new("t.toml"),
+            "[sensors]\nchannels = [\"near\", \"near\"]\n",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("line 2") && e.contains("same channel twice"), "{e}");
     }
 
     #[test]

@@ -1,5 +1,6 @@
 //! Errors of the signal crate. Each names the file (and line or key where there is one)
-//! and says what would be valid.
+//! and says what would be valid. They carry no diagnostic code: the message starts with
+//! the file, key or flag the user gave, not with an internal name.
 use std::path::{Path, PathBuf};
 
 /// Where in a file something went wrong.
@@ -25,7 +26,6 @@ impl std::fmt::Display for Location {
 pub enum SignalError {
     /// A record or log file cannot be used.
     #[error("{at}: {message}")]
-    #[diagnostic(code(grainwave::signal::file))]
     File {
         /// file and line
         at: Location,
@@ -37,7 +37,6 @@ pub enum SignalError {
     },
     /// A configuration key (in `tof.toml` or on the command line) is not valid.
     #[error("{at}: `{key}`: {message}")]
-    #[diagnostic(code(grainwave::signal::config))]
     Config {
         /// file and line (the file is `command line` for flags)
         at: Location,
@@ -51,7 +50,6 @@ pub enum SignalError {
     },
     /// An argument of a library function is out of range (filter design, picker settings).
     #[error("{message}")]
-    #[diagnostic(code(grainwave::signal::invalid))]
     Invalid {
         /// what is wrong
         message: String,

@@ -47,6 +47,10 @@ pub struct SensorRecord {
     pub sensor_positions_m: Vec<[f64; 3]>,
     /// absolute time of the trigger [s since 1970-01-01 UTC], when known
     pub start_unix_s: Option<f64>,
+    /// records written by a simulation: the trigger's simulated time [s since the start of
+    /// the run]. A simulation has no wall clock, so such records leave `start_unix_s` empty
+    /// (NPZ key `start_simulated_s`; docs/formats.md)
+    pub start_simulated_s: Option<f64>,
     /// per channel, the number of samples the instrument marked over-range (`∞` in
     /// PicoScope CSV); these samples hold the channel's largest finite magnitude
     pub over_range: Vec<usize>,
@@ -74,6 +78,7 @@ impl SensorRecord {
             n_pretrigger,
             sensor_positions_m: vec![],
             start_unix_s: None,
+            start_simulated_s: None,
             over_range: vec![0; k],
         };
         r.validate().map_err(|m| SignalError::invalid(m, None))?;
@@ -196,6 +201,9 @@ impl SensorRecord {
         if let Some(t) = self.start_unix_s {
             w.add_scalar_f64("start_unix_s", t)?;
         }
+        if let Some(t) = self.start_simulated_s {
+            w.add_scalar_f64("start_simulated_s", t)?;
+        }
         if self.over_range.iter().any(|&c| c > 0) {
             let v: Vec<i64> = self.over_range.iter().map(|&c| c as i64).collect();
             w.add("over_range_samples", &[v.len()], &v)?;
@@ -299,6 +307,7 @@ impl SensorRecord {
             }
         }
         let start_unix_s = m.get("start_unix_s").and_then(|a| a.scalar());
+        let start_simulated_s = m.get("start_simulated_s").and_then(|a| a.scalar());
         let over_range = match m.get("over_range_samples").and_then(|a| a.to_f64()) {
             Some(v) if v.len() == k => v.iter().map(|&c| c.max(0.0) as usize).collect(),
             _ => vec![0; k],
@@ -312,6 +321,7 @@ impl SensorRecord {
             n_pretrigger: n_pre,
             sensor_positions_m: positions,
             start_unix_s,
+            start_simulated_s,
             over_range,
         };
         r.validate().map_err(err)?;
@@ -406,6 +416,20 @@ mod tests {
         assert_eq!(m["format"].as_strings().unwrap()[0], FORMAT);
         let back = SensorRecord::from_npz_arrays(&p, m).unwrap();
         assert_eq!(back, r);
+    }
+
+    #[test]
+    fn simulated_records_keep_simulated_time_and_get_no_date() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("sim.npz");
+        let mut r = rec();
+        r.start_unix_s = None;
+        r.start_simulated_s = Some(7e-6);
+        r.write_npz(&p, false).unwrap();
+        let back = crate::read::read_record(&p, &Default::default()).unwrap();
+        assert_eq!(back.start_simulated_s, Some(7e-6));
+        // no date: not the file's modification time, not 1970 + 7 µs
+        assert_eq!(back.start_unix_s, None);
     }
 
     #[test]

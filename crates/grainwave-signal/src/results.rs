@@ -2,16 +2,19 @@
 //! written atomically, read back for `--watch` restarts and for attaching pressure later.
 //!
 //! Columns: `file, record_start, arrival_a_s, arrival_b_s, tof_s, distance_m,
-//! speed_m_per_s, peak_a, peak_b, amplitude_m_per_s2, picker, phase, pressure, flags`.
-//! Missing values are empty cells (never NaN); `record_start` is ISO 8601 UTC with
-//! microseconds; `flags` is a `;`-separated list.
+//! speed_m_per_s, peak_a, peak_b, amplitude_m_per_s2, picker, phase, pressure, flags,
+//! record_start_simulated_s` (the last one added at the end, so that the others keep their
+//! places). Missing values are empty cells (never NaN); `record_start` is a date, ISO 8601 UTC
+//! with microseconds, of real records only; records written by a simulation have none and
+//! give the trigger's simulated time [s] in `record_start_simulated_s` instead; `flags` is
+//! a `;`-separated list.
 use crate::batch::Skipped;
 use crate::error::{Result, SignalError};
 use crate::tof::{Flag, RecordResult};
 use std::path::Path;
 
 /// The header of `results.csv`.
-pub const COLUMNS: [&str; 14] = [
+pub const COLUMNS: [&str; 15] = [
     "file",
     "record_start",
     "arrival_a_s",
@@ -26,6 +29,7 @@ pub const COLUMNS: [&str; 14] = [
     "phase",
     "pressure",
     "flags",
+    "record_start_simulated_s",
 ];
 
 /// A number as text: plain for ordinary magnitudes, exponent form otherwise; round-trips.
@@ -61,6 +65,7 @@ pub fn row(r: &RecordResult) -> Vec<String> {
         r.phase.clone().unwrap_or_default(),
         opt(r.pressure),
         r.flags.iter().map(|f| f.name()).collect::<Vec<_>>().join(";"),
+        opt(r.record_start_simulated_s),
     ]
 }
 
@@ -99,12 +104,19 @@ pub fn read(path: &Path) -> Result<Vec<RecordResult>> {
             )
         })
     };
-    let idx: Vec<usize> = COLUMNS.iter().map(|c| col(c)).collect::<Result<_>>()?;
+    // `record_start_simulated_s` may be missing (results.csv written before it existed)
+    let idx: Vec<Option<usize>> = COLUMNS
+        .iter()
+        .map(|c| match col(c) {
+            Err(_) if *c == "record_start_simulated_s" => Ok(None),
+            r => r.map(Some),
+        })
+        .collect::<Result<_>>()?;
     let mut out = Vec::new();
     for rec in rd.records() {
         let rec = rec.map_err(|e| csv_err(path, e))?;
         let line = rec.position().map(|p| p.line() as usize);
-        let get = |k: usize| rec.get(idx[k]).unwrap_or("");
+        let get = |k: usize| idx[k].and_then(|i| rec.get(i)).unwrap_or("");
         let f = |k: usize| -> Result<Option<f64>> {
             let s = get(k);
             if s.is_empty() {
@@ -135,6 +147,7 @@ pub fn read(path: &Path) -> Result<Vec<RecordResult>> {
         out.push(RecordResult {
             file: get(0).to_string(),
             record_start_unix_s: start,
+            record_start_simulated_s: f(14)?,
             arrival_a_s: f(2)?,
             arrival_b_s: f(3)?,
             tof_s: f(4)?,
@@ -192,6 +205,7 @@ mod tests {
         let r = RecordResult {
             file: "data/wave, 1.csv".into(),
             record_start_unix_s: Some(1772359200.25),
+            record_start_simulated_s: None,
             arrival_a_s: Some(1.5e-5),
             arrival_b_s: Some(2.5e-4),
             tof_s: Some(2.35e-4),
@@ -211,9 +225,22 @@ mod tests {
         let p = dir.path().join("results.csv");
         write(&p, std::slice::from_ref(&r)).unwrap();
         let text = std::fs::read_to_string(&p).unwrap();
-        assert!(text.starts_with("file,record_start,arrival_a_s,arrival_b_s,tof_s,distance_m,speed_m_per_s,peak_a,peak_b,amplitude_m_per_s2,picker,phase,pressure,flags\n"));
+        assert!(text.starts_with("file,record_start,arrival_a_s,arrival_b_s,tof_s,distance_m,speed_m_per_s,peak_a,peak_b,amplitude_m_per_s2,picker,phase,pressure,flags,record_start_simulated_s\n"));
         assert!(text.contains("2026-03-01T10:00:00.250000Z"));
         assert!(!text.to_lowercase().contains("nan"));
-        assert_eq!(read(&p).unwrap(), vec![r]);
+        assert_eq!(read(&p).unwrap(), vec![r.clone()]);
+        // a simulated record: no date, the simulated time in its own column
+        let sim = RecordResult {
+            record_start_unix_s: None,
+            record_start_simulated_s: Some(7e-6),
+            ..r
+        };
+        write(&p, std::slice::from_ref(&sim)).unwrap();
+        let text = std::fs::read_to_string(&p).unwrap();
+        assert!(
+            text.contains("\"data/wave, 1.csv\",,") && text.contains(",7e-6\n") && !text.contains("1970"),
+            "{text}"
+        );
+        assert_eq!(read(&p).unwrap(), vec![sim]);
     }
 }

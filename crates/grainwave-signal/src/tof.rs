@@ -68,6 +68,8 @@ pub struct RecordResult {
     pub file: String,
     /// absolute start (trigger) time [s since 1970 UTC]
     pub record_start_unix_s: Option<f64>,
+    /// simulated records: the trigger's simulated time [s since the start of the run]
+    pub record_start_simulated_s: Option<f64>,
     /// arrival at sensor A [s, relative to the trigger]
     pub arrival_a_s: Option<f64>,
     /// arrival at sensor B [s, relative to the trigger]
@@ -173,6 +175,20 @@ pub fn channel_pair(rec: &SensorRecord, cfg: &TofConfig, path: &Path) -> Result<
                 format!("the record's channels: {}", rec.channel_names.join(", ")),
             )
         })?;
+    }
+    if out[0] == out[1] {
+        return Err(SignalError::file_help(
+            path,
+            None,
+            format!(
+                "`sensors.channels` names the same channel twice (`{}`, `{}` are both `{}`): the time of flight needs two sensors",
+                names[0], names[1], rec.channel_names[out[0]]
+            ),
+            format!(
+                "name the near sensor's channel, then the far one's; the record's channels: {}",
+                rec.channel_names.join(", ")
+            ),
+        ));
     }
     Ok(out)
 }
@@ -430,6 +446,7 @@ fn core(rec: &SensorRecord, cfg: &TofConfig, path: &Path, sc: &mut Scratch) -> R
     let result = RecordResult {
         file: path.display().to_string(),
         record_start_unix_s: rec.start_unix_s,
+        record_start_simulated_s: rec.start_simulated_s,
         arrival_a_s: ta,
         arrival_b_s: tb,
         tof_s: tof,
@@ -496,5 +513,30 @@ pub fn analyze_file_full(path: &Path, cfg: &TofConfig) -> Result<Analysis> {
 pub fn read_options(cfg: &TofConfig) -> crate::read::ReadOptions {
     crate::read::ReadOptions {
         default_unit: cfg.sensors.default_unit.clone(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn two_names_for_one_channel_are_refused() {
+        let rec = SensorRecord::new(
+            1e-6,
+            0,
+            vec!["Channel A".into(), "Channel B".into()],
+            vec!["V".into(), "V".into()],
+            vec![vec![0.0; 4], vec![0.0; 4]],
+        )
+        .unwrap();
+        let mut cfg = TofConfig::default();
+        cfg.sensors.channels = vec!["A".into(), "Channel A".into()];
+        let e = channel_pair(&rec, &cfg, Path::new("r.npz"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("r.npz") && e.contains("same channel twice"), "{e}");
+        cfg.sensors.channels = vec!["A".into(), "B".into()];
+        assert_eq!(channel_pair(&rec, &cfg, Path::new("r.npz")).unwrap(), [0, 1]);
     }
 }

@@ -63,8 +63,8 @@ impl Default for ReadOptions {
     }
 }
 
-/// Reads a record. When the file carries no absolute start time, `start_unix_s` is the
-/// file's modification time.
+/// Reads a record. When the file carries no start time (neither an absolute one nor a
+/// simulated one), `start_unix_s` is the file's modification time.
 pub fn read_record(path: &Path, opts: &ReadOptions) -> Result<SensorRecord> {
     let format = Format::of(path).ok_or_else(|| {
         SignalError::file_help(
@@ -76,7 +76,7 @@ pub fn read_record(path: &Path, opts: &ReadOptions) -> Result<SensorRecord> {
     })?;
     let bytes = std::fs::read(path).map_err(|e| grainwave_io::IoError::read(path, e))?;
     let mut rec = read_bytes(path, &bytes, format, opts)?;
-    if rec.start_unix_s.is_none() {
+    if rec.start_unix_s.is_none() && rec.start_simulated_s.is_none() {
         rec.start_unix_s = modified_unix_s(path);
     }
     Ok(rec)

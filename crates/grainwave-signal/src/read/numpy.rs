@@ -106,6 +106,7 @@ pub fn read_npy(path: &Path, bytes: &[u8], default_unit: &str) -> Result<SensorR
         dt_s: dt,
         sensor_positions_m: vec![],
         start_unix_s: None,
+        start_simulated_s: None,
         over_range: vec![0; k],
     };
     rec.validate().map_err(|m| SignalError::file(path, None, m))?;

@@ -271,6 +271,7 @@ pub fn from_picoscope_vars(
         n_pretrigger: n_pre,
         sensor_positions_m: vec![],
         start_unix_s: None,
+        start_simulated_s: None,
         over_range: over,
     };
     rec.validate().map_err(err)?;

@@ -96,9 +96,9 @@ pub fn triggered_record<const D: usize>(
     let mut rec = grainwave_signal::record::SensorRecord::new(1.0 / rate, pre, names, units, channels)
         .map_err(|e| l.error_at("record", e.to_string()))?;
     rec.sensor_positions_m = group.iter().map(|s| s.position).collect();
-    // a simulation has no wall clock: the run starts at the epoch, so the record's absolute
-    // time is the trigger's simulated time
-    rec.start_unix_s = group[0].time_s.get(start + pre).copied();
+    // a simulation has no wall clock: the record carries the trigger's simulated time, not
+    // a date (results.csv `record_start_simulated_s`)
+    rec.start_simulated_s = group[0].time_s.get(start + pre).copied();
     Ok(Some((rec, note)))
 }
 
