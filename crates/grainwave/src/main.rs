@@ -5,7 +5,7 @@
 
 #![allow(clippy::result_large_err)]
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 
 mod cmd;
 
@@ -44,8 +44,15 @@ enum Command {
     Photoelastic(cmd::photoelastic::Args),
 }
 
+/// The command line, with negative values accepted by every numeric flag (the flags'
+/// value parsers then refuse out-of-range values with the valid range).
+fn command() -> clap::Command {
+    cmd::flags::accept_negative_numbers(Cli::command())
+}
+
 fn main() -> miette::Result<()> {
-    let cli = Cli::parse();
+    let matches = command().get_matches();
+    let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
     match cli.command {
         Command::Run(a) => cmd::run::run(a),
         Command::Prepare(a) => cmd::prepare::run(a),
@@ -57,5 +64,17 @@ fn main() -> miette::Result<()> {
         Command::Version(a) => cmd::version::run(a),
         Command::Video(a) => cmd::video::run(a),
         Command::Photoelastic(a) => cmd::photoelastic::run(a),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// Every numeric flag of every subcommand takes a negative value (no "use `-- -1`") and
+    /// refuses NaN, infinity and out-of-range values with a message naming the flag and the
+    /// valid range.
+    #[test]
+    fn every_numeric_flag_accepts_negatives_and_names_its_range() {
+        let problems = crate::cmd::flags::check_all(&super::command());
+        assert!(problems.is_empty(), "{}", problems.join("\n"));
     }
 }

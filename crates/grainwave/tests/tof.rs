@@ -104,7 +104,7 @@ fn pipeline_recovers_the_speed_law() {
     let mut lines = csv.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "file,record_start,arrival_a_s,arrival_b_s,tof_s,distance_m,speed_m_per_s,peak_a,peak_b,amplitude_m_per_s2,picker,phase,pressure,flags"
+        "file,record_start,arrival_a_s,arrival_b_s,tof_s,distance_m,speed_m_per_s,peak_a,peak_b,amplitude_m_per_s2,picker,phase,pressure,flags,record_start_simulated_s"
     );
     assert_eq!(lines.count(), 40);
     assert!(!csv.to_lowercase().contains("nan"));
@@ -221,7 +221,48 @@ fn bad_configuration_names_file_line_and_key() {
         &["tof", "data", "--fraction", "1.5", "--out", "o"],
         tmp.path(),
     ));
-    assert!(t.contains("picker.fraction"), "{t}");
+    assert!(t.contains("--fraction") && t.contains("0 < x < 1"), "{t}");
+    assert!(!tmp.path().join("o").exists());
+}
+
+/// Flag errors name the flag as typed, with no internal code or `command line: KEY:` in
+/// front; the same channel twice is said to be the same channel (not "distance unknown").
+#[test]
+fn flag_errors_name_the_flag_and_nothing_internal() {
+    let tmp = tempfile::tempdir().unwrap();
+    write_records(&tmp.path().join("data"), 1);
+    std::fs::create_dir_all(tmp.path().join("empty")).unwrap();
+    let cases: [(&[&str], &[&str]); 4] = [
+        (
+            &["tof", "data", "--channels", "A,A"],
+            &["--channels", "same channel twice"],
+        ),
+        (
+            &["tof", "data", "--channels", "near,near"],
+            &["--channels", "same channel twice"],
+        ),
+        (&["tof", "empty"], &["no record files found in `empty`"]),
+        (
+            &["tof", "data", "--filter", "notch"],
+            &["--filter", "unknown filter `notch`"],
+        ),
+    ];
+    for (args, want) in cases {
+        let o = run(&[args, &["--out", "o"]].concat(), tmp.path());
+        let t = text(&o);
+        assert!(!o.status.success(), "{args:?}: {t}");
+        for w in want {
+            assert!(t.contains(w), "{args:?}: no `{w}` in {t}");
+        }
+        for internal in [
+            "grainwave::signal",
+            "command line",
+            "RECORD",
+            "distance is unknown",
+        ] {
+            assert!(!t.contains(internal), "{args:?}: `{internal}` in {t}");
+        }
+    }
     assert!(!tmp.path().join("o").exists());
 }
 

@@ -15,16 +15,16 @@ pub enum Which {
     /// measured every step (default: 100 beads, dt = 1e-6 s, 60,000 steps).
     Chain {
         /// number of beads
-        #[arg(long, default_value_t = 100)]
+        #[arg(long, default_value_t = 100, value_parser = crate::cmd::flags::count2)]
         beads: usize,
         /// number of steps
-        #[arg(long, default_value_t = 60_000)]
+        #[arg(long, default_value_t = 60_000, value_parser = crate::cmd::flags::count_u64)]
         steps: u64,
         /// time step [s]
-        #[arg(long, default_value_t = 1e-6)]
+        #[arg(long, default_value_t = 1e-6, value_parser = crate::cmd::flags::positive)]
         dt: f64,
         /// repetitions (the best is reported)
-        #[arg(long, default_value_t = 3)]
+        #[arg(long, default_value_t = 3, value_parser = crate::cmd::flags::count)]
         repeat: usize,
         /// print JSON
         #[arg(long)]
@@ -42,31 +42,31 @@ pub struct PackingArgs {
     /// the state file, e.g. ../shared/bench/packing/packing.csv
     pub file: std::path::PathBuf,
     /// number of steps
-    #[arg(long, default_value_t = 500)]
+    #[arg(long, default_value_t = 500, value_parser = crate::cmd::flags::count_u64)]
     pub steps: u64,
     /// worker threads (1 = serial)
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = crate::cmd::flags::count)]
     pub threads: usize,
     /// repetitions (the file is reloaded each time; the fastest is reported)
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = crate::cmd::flags::count)]
     pub repeat: usize,
     /// Young's modulus E [Pa]
-    #[arg(long, default_value_t = 63e9)]
+    #[arg(long, default_value_t = 63e9, value_parser = crate::cmd::flags::positive)]
     pub young_modulus: f64,
     /// Poisson ratio ν
-    #[arg(long, default_value_t = 0.23)]
+    #[arg(long, default_value_t = 0.23, value_parser = crate::cmd::flags::poisson_ratio)]
     pub poisson_ratio: f64,
     /// density ρ [kg/m³] (default: the file's `rho`, else 2500)
-    #[arg(long)]
+    #[arg(long, value_parser = crate::cmd::flags::positive)]
     pub density: Option<f64>,
     /// side of the cube [m] (default: the file's `box`)
-    #[arg(long = "box")]
+    #[arg(long = "box", value_parser = crate::cmd::flags::positive)]
     pub box_m: Option<f64>,
     /// time step [s]
-    #[arg(long, default_value_t = 1e-8)]
+    #[arg(long, default_value_t = 1e-8, value_parser = crate::cmd::flags::positive)]
     pub dt: f64,
     /// Verlet skin [m]
-    #[arg(long, default_value_t = 3e-4)]
+    #[arg(long, default_value_t = 3e-4, value_parser = crate::cmd::flags::positive)]
     pub skin: f64,
     /// print JSON
     #[arg(long)]

@@ -1,5 +1,6 @@
 //! One module per subcommand.
 pub mod bench;
+pub mod flags;
 pub mod photoelastic;
 pub mod prepare;
 pub mod pressure;

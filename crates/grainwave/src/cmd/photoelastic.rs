@@ -63,35 +63,35 @@ pub enum LightKind {
 #[derive(ClapArgs, Debug, Clone)]
 pub struct OpticsArgs {
     /// Material fringe value f_σ = λ/C [N/m per fringe] at --wavelength.
-    #[arg(long, value_name = "F_SIGMA", conflicts_with = "strain_optic")]
+    #[arg(long, value_name = "F_SIGMA", conflicts_with = "strain_optic", value_parser = crate::cmd::flags::positive)]
     pub fringe_value: Option<f64>,
     /// Strain-optic coefficient K (with --young, --poisson): f_σ = λE/(n·K(1+ν)).
-    #[arg(long, value_name = "K", requires_all = ["young", "poisson"])]
+    #[arg(long, value_name = "K", requires_all = ["young", "poisson"], value_parser = crate::cmd::flags::positive)]
     pub strain_optic: Option<f64>,
     /// Young's modulus E [Pa] (with --strain-optic).
-    #[arg(long, value_name = "E")]
+    #[arg(long, value_name = "E", value_parser = crate::cmd::flags::positive)]
     pub young: Option<f64>,
     /// Poisson's ratio ν (with --strain-optic).
-    #[arg(long, value_name = "NU")]
+    #[arg(long, value_name = "NU", value_parser = crate::cmd::flags::poisson_ratio)]
     pub poisson: Option<f64>,
     /// Passes n of the light through the material for --strain-optic: 2 is physics.md §7's
     /// f_σ = λE/(2K(1+ν)) (reflection convention), 1 a single transmission pass.
-    #[arg(long, default_value_t = 2)]
+    #[arg(long, default_value_t = 2, value_parser = crate::cmd::flags::count_u32)]
     pub passes: u32,
     /// Wavelength λ [m] of the light (and of --fringe-value).
-    #[arg(long, value_name = "LAMBDA", default_value_t = 550e-9)]
+    #[arg(long, value_name = "LAMBDA", default_value_t = 550e-9, value_parser = crate::cmd::flags::positive)]
     pub wavelength: f64,
     /// Polariscope arrangement.
     #[arg(long, value_enum, default_value_t = PolariscopeKind::Dark)]
     pub polariscope: PolariscopeKind,
     /// Polariser axis angle from +x [degrees] (plane polariscopes).
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, value_parser = crate::cmd::flags::finite)]
     pub polariser_angle: f64,
     /// Light: monochromatic, or white as gray or RGB (f_σ scales with λ).
     #[arg(long, value_enum, default_value_t = LightKind::Mono)]
     pub light: LightKind,
     /// Incoming intensity I₀ (1 = white in the images).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, value_parser = crate::cmd::flags::positive)]
     pub i0: f64,
 }
 

@@ -16,10 +16,10 @@ pub struct Args {
     #[arg(long, short)]
     pub config: Option<PathBuf>,
     /// calibration gains (pressure unit per input unit), one for all or one per channel
-    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    #[arg(long, value_delimiter = ',', value_parser = crate::cmd::flags::finite)]
     pub gain: Option<Vec<f64>>,
     /// calibration offsets (input unit), one for all or one per channel
-    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    #[arg(long, value_delimiter = ',', value_parser = crate::cmd::flags::finite)]
     pub offset: Option<Vec<f64>>,
     /// unit after calibration (e.g. kPa)
     #[arg(long)]
@@ -37,7 +37,7 @@ pub struct Args {
     #[arg(long)]
     pub start_time: Option<String>,
     /// seconds added to the log's clock to match the oscilloscope's
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, value_parser = crate::cmd::flags::finite)]
     pub clock_offset_s: Option<f64>,
     /// results.csv of `grainwave tof` to attach pressure and phase to
     #[arg(long)]
@@ -57,6 +57,17 @@ pub struct Args {
 }
 
 /// Rounds to a microsecond (durations from differences of absolute times).
+/// The flag that sets each `[pressure]` key (for errors found after the flags are applied).
+const FLAG_OF_KEY: [(&str, &str); 7] = [
+    ("pressure.gain", "--gain"),
+    ("pressure.offset", "--offset"),
+    ("pressure.unit", "--unit"),
+    ("pressure.channels", "--channels"),
+    ("pressure.gravity_channel", "--gravity"),
+    ("pressure.start_time", "--start-time"),
+    ("pressure.clock_offset_s", "--clock-offset-s"),
+];
+
 fn round_us(v: f64) -> f64 {
     (v * 1e6).round() / 1e6
 }
@@ -96,7 +107,8 @@ pub fn run(args: Args) -> miette::Result<()> {
     if let Some(c) = args.clock_offset_s {
         cfg.clock_offset_s = c;
     }
-    cfg.validate(Path::new("command line"), "")?;
+    cfg.validate(Path::new(super::flags::COMMAND_LINE), "")
+        .map_err(|e| super::flags::config_to_flag(e, &FLAG_OF_KEY))?;
     let ctx = Context::load(&cfg)?.ok_or_else(|| miette::miette!("no log"))?;
     let cal = &ctx.calibrated;
     let stem = args

@@ -6,7 +6,7 @@ use grainwave_io::outdir::OutDir;
 use grainwave_signal::read::{ReadOptions, read_record};
 use grainwave_signal::segment::{Slope, TriggerSpec, segment};
 use serde::Serialize;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Arguments of `grainwave segment`.
 #[derive(clap::Args, Debug)]
@@ -17,19 +17,19 @@ pub struct Args {
     #[arg(long)]
     pub trigger: String,
     /// trigger level in the channel's unit (V for voltage channels)
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, value_parser = crate::cmd::flags::finite)]
     pub level: f64,
     /// rising, falling or either
     #[arg(long, default_value = "rising")]
     pub slope: String,
     /// samples before the trigger
-    #[arg(long, default_value_t = 5000)]
+    #[arg(long, default_value_t = 5000, value_parser = crate::cmd::flags::index)]
     pub pre: usize,
     /// samples from the trigger on (trigger sample included)
-    #[arg(long, default_value_t = 20000)]
+    #[arg(long, default_value_t = 20000, value_parser = crate::cmd::flags::count)]
     pub post: usize,
     /// samples after a record before the next trigger is accepted
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_parser = crate::cmd::flags::index)]
     pub holdoff: usize,
     /// record format written: npz (sensor record) or csv (PicoScope layout)
     #[arg(long, default_value = "npz")]
@@ -57,8 +57,8 @@ struct Segment {
     start: Option<String>,
 }
 
-fn bad(key: &str, msg: String, help: &str) -> miette::Report {
-    grainwave_signal::SignalError::config(Path::new("command line"), None, key, msg, Some(help.into())).into()
+fn bad(flag: &str, msg: String, help: &str) -> miette::Report {
+    super::flags::flag_err(flag, msg, help)
 }
 
 /// Runs the command.
@@ -67,7 +67,13 @@ pub fn run(args: Args) -> miette::Result<()> {
         "rising" => Slope::Rising,
         "falling" => Slope::Falling,
         "either" => Slope::Either,
-        s => return Err(bad("--slope", format!("`{s}`"), "rising, falling or either")),
+        s => {
+            return Err(bad(
+                "--slope",
+                format!("unknown slope `{s}`"),
+                "rising, falling or either",
+            ));
+        }
     };
     if !args.level.is_finite() {
         return Err(bad(
@@ -79,7 +85,7 @@ pub fn run(args: Args) -> miette::Result<()> {
     let csv = match args.format.as_str() {
         "npz" => false,
         "csv" => true,
-        f => return Err(bad("--format", format!("`{f}`"), "npz or csv")),
+        f => return Err(bad("--format", format!("unknown format `{f}`"), "npz or csv")),
     };
     let stream = read_record(
         &args.stream,

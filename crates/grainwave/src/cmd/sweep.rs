@@ -28,14 +28,14 @@ pub struct Args {
     #[arg(long, value_name = "SUMMARY_KEY")]
     pub against: Option<String>,
     /// power-law exponents drawn as reference lines (log scale), e.g. 0.2,0.1667
-    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    #[arg(long, value_delimiter = ',', value_parser = crate::cmd::flags::finite)]
     pub reference_slopes: Vec<f64>,
     /// fit the power law only over points with x ≥ this (e.g. above a crossover); the
     /// reference slopes pass through that fit
-    #[arg(long, value_name = "X")]
+    #[arg(long, value_name = "X", value_parser = crate::cmd::flags::finite)]
     pub fit_min: Option<f64>,
     /// threads (default: all cores)
-    #[arg(long)]
+    #[arg(long, value_parser = crate::cmd::flags::count)]
     pub threads: Option<usize>,
     /// run even if a time step exceeds a fifth of the contact time
     #[arg(long)]

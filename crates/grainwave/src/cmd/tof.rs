@@ -1,6 +1,7 @@
 //! `grainwave tof`: time of flight, speed and amplitude of sensor records (files, folders,
 //! globs), fits of speed against amplitude, or live analysis of a folder (`--watch`).
 //! See `docs/tof.md`.
+use super::flags::{COMMAND_LINE, config_to_flag, flag_err as cli_err};
 use grainwave_io::outdir::OutDir;
 use grainwave_signal::batch::{self, Batch, FitSummary, Skipped};
 use grainwave_signal::config::{Polarity, TofConfig};
@@ -24,7 +25,7 @@ pub struct Args {
     #[arg(long, short)]
     pub config: Option<PathBuf>,
     /// analyse every N-th record
-    #[arg(long)]
+    #[arg(long, value_parser = crate::cmd::flags::count)]
     pub every: Option<usize>,
     /// output folder (default: tof-results, or DIR/tof-live with --watch)
     #[arg(long)]
@@ -36,13 +37,13 @@ pub struct Args {
     #[arg(long)]
     pub picker: Option<String>,
     /// fraction of the first peak for the fraction picker (e.g. 0.5, 0.2)
-    #[arg(long)]
+    #[arg(long, value_parser = crate::cmd::flags::open_fraction)]
     pub fraction: Option<f64>,
     /// sensor separation [m]
-    #[arg(long)]
+    #[arg(long, value_parser = crate::cmd::flags::positive)]
     pub distance_m: Option<f64>,
     /// sensor sensitivities [V/(m/s²)], one for both or A,B
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, value_delimiter = ',', value_parser = crate::cmd::flags::positive)]
     pub sensitivity: Option<Vec<f64>>,
     /// the two sensor channels, near first (e.g. A,B)
     #[arg(long, value_delimiter = ',')]
@@ -51,10 +52,10 @@ pub struct Args {
     #[arg(long)]
     pub filter: Option<String>,
     /// filter cutoff [Hz]
-    #[arg(long)]
+    #[arg(long, value_parser = crate::cmd::flags::positive)]
     pub cutoff_hz: Option<f64>,
     /// filter order
-    #[arg(long)]
+    #[arg(long, value_parser = crate::cmd::flags::filter_order)]
     pub order: Option<usize>,
     /// pulse polarity: positive, negative, absolute
     #[arg(long)]
@@ -72,32 +73,41 @@ pub struct Args {
     #[arg(long)]
     pub no_plots: bool,
     /// worker threads (default: all cores)
-    #[arg(long)]
+    #[arg(long, value_parser = crate::cmd::flags::count)]
     pub threads: Option<usize>,
     /// watch DIR and analyse each new record as it appears
     #[arg(long, value_name = "DIR")]
     pub watch: Option<PathBuf>,
     /// with --watch: stop after this many records analysed
-    #[arg(long, requires = "watch")]
+    #[arg(long, requires = "watch", value_parser = crate::cmd::flags::count)]
     pub max_records: Option<usize>,
     /// with --watch: stop after this many seconds
-    #[arg(long, requires = "watch")]
+    #[arg(long, requires = "watch", value_parser = crate::cmd::flags::non_negative)]
     pub timeout: Option<f64>,
     /// with --watch: a file counts as complete after this long without change [ms]
-    #[arg(long, default_value_t = 500, requires = "watch")]
+    #[arg(long, default_value_t = 500, requires = "watch", value_parser = crate::cmd::flags::natural_u64)]
     pub settle_ms: u64,
     /// with --watch: seconds between plot refreshes
-    #[arg(long, default_value_t = 5.0, requires = "watch")]
+    #[arg(long, default_value_t = 5.0, requires = "watch", value_parser = crate::cmd::flags::non_negative)]
     pub refresh_s: f64,
     /// no progress bar or summary on the console
     #[arg(long, short)]
     pub quiet: bool,
 }
 
-fn cli_err(key: &str, msg: String, help: &str) -> miette::Report {
-    grainwave_signal::SignalError::config(Path::new("command line"), None, key, msg, Some(help.to_string()))
-        .into()
-}
+/// The flag that sets each configuration key (for errors found after the flags are applied).
+const FLAG_OF_KEY: [(&str, &str); 10] = [
+    ("select.every", "--every"),
+    ("picker.kind", "--picker"),
+    ("picker.fraction", "--fraction"),
+    ("sensors.distance_m", "--distance-m"),
+    ("sensors.sensitivity_v_per_m_s2", "--sensitivity"),
+    ("sensors.channels", "--channels"),
+    ("filter.kind", "--filter"),
+    ("filter.cutoff_hz", "--cutoff-hz"),
+    ("filter.order", "--order"),
+    ("sensors.polarity", "--polarity"),
+];
 
 /// The configuration: the file (given or discovered), then the flags.
 fn config(args: &Args) -> miette::Result<(TofConfig, Option<PathBuf>)> {
@@ -178,7 +188,8 @@ fn config(args: &Args) -> miette::Result<(TofConfig, Option<PathBuf>)> {
     if let Some(p) = &args.phases {
         cfg.pressure.phase_table = Some(p.clone());
     }
-    cfg.validate(Path::new("command line"), "")?;
+    cfg.validate(Path::new(COMMAND_LINE), "")
+        .map_err(|e| config_to_flag(e, &FLAG_OF_KEY))?;
     Ok((cfg, path))
 }
 
@@ -380,10 +391,15 @@ pub fn run(args: Args) -> miette::Result<()> {
     let started = Instant::now();
     let files = batch::expand_inputs(&args.records)?;
     if files.is_empty() {
-        return Err(cli_err(
-            "RECORD",
-            "no record files found".into(),
-            "give files, folders with .csv/.txt/.mat/.npz/.npy records, or glob patterns",
+        let given: Vec<String> = args
+            .records
+            .iter()
+            .map(|p| format!("`{}`", p.display()))
+            .collect();
+        return Err(miette::miette!(
+            help = "give files, folders with .csv/.txt/.mat/.npz/.npy records, or glob patterns",
+            "no record files found in {}",
+            given.join(", ")
         ));
     }
     let n_files = files.len();
@@ -437,10 +453,9 @@ pub fn run(args: Args) -> miette::Result<()> {
         for s in &skipped {
             eprintln!("skipped {}: {}", s.file, s.reason);
         }
-        return Err(cli_err(
-            "RECORD",
-            msg,
-            &format!("details in {}", path.join("skipped.csv").display()),
+        return Err(miette::miette!(
+            help = format!("details in {}", path.join("skipped.csv").display()),
+            "{msg}"
         ));
     }
     if !args.no_plots

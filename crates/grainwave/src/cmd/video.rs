@@ -45,10 +45,10 @@ struct OpenArgs {
     #[arg(long)]
     linearize: bool,
     /// image sequences: frame rate [Hz] (CINE files carry their own)
-    #[arg(long, value_name = "HZ")]
+    #[arg(long, value_name = "HZ", value_parser = crate::cmd::flags::positive)]
     frame_rate: Option<f64>,
     /// image sequences: index of the trigger frame (time 0); default 0
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = crate::cmd::flags::int)]
     trigger_frame: Option<i64>,
 }
 
@@ -111,35 +111,35 @@ struct SynthArgs {
     /// write a 16-bit PNG sequence instead of an 8-bit CINE
     #[arg(long)]
     png: bool,
-    #[arg(long, default_value_t = 128)]
+    #[arg(long, default_value_t = 128, value_parser = crate::cmd::flags::count)]
     width: usize,
-    #[arg(long, default_value_t = 256)]
+    #[arg(long, default_value_t = 256, value_parser = crate::cmd::flags::count)]
     height: usize,
-    #[arg(long, default_value_t = 200)]
+    #[arg(long, default_value_t = 200, value_parser = crate::cmd::flags::count)]
     frames: usize,
     /// frame rate [Hz]
-    #[arg(long, default_value_t = 40_000.0)]
+    #[arg(long, default_value_t = 40_000.0, value_parser = crate::cmd::flags::positive)]
     rate: f64,
     /// trigger frame index
-    #[arg(long, default_value_t = 50)]
+    #[arg(long, default_value_t = 50, value_parser = crate::cmd::flags::int)]
     trigger: i64,
     /// front speed [px/frame], downwards
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = 2.0, value_parser = crate::cmd::flags::positive)]
     speed: f64,
     /// frame at which the front enters the top row
-    #[arg(long, default_value_t = 60.0)]
+    #[arg(long, default_value_t = 60.0, value_parser = crate::cmd::flags::finite)]
     start_frame: f64,
     /// frames over which a row brightens
-    #[arg(long, default_value_t = 4.0)]
+    #[arg(long, default_value_t = 4.0, value_parser = crate::cmd::flags::non_negative)]
     rise: f64,
     /// peak-to-peak noise [gray levels]
-    #[arg(long, default_value_t = 6.0)]
+    #[arg(long, default_value_t = 6.0, value_parser = crate::cmd::flags::non_negative)]
     noise: f64,
     /// draw a packing of disks that light up
     #[arg(long)]
     disks: bool,
     /// noise seed
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = crate::cmd::flags::natural_u64)]
     seed: u64,
 }
 

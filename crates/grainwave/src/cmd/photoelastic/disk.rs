@@ -17,43 +17,43 @@ use std::path::PathBuf;
 #[command(allow_negative_numbers = true)]
 pub struct DiskArgs {
     /// Diametric load P [N] at the top and bottom of the disk (thesis Fig. B.1).
-    #[arg(long, value_name = "F", required_unless_present = "contact")]
+    #[arg(long, value_name = "F", required_unless_present = "contact", value_parser = crate::cmd::flags::non_negative)]
     pub force: Option<f64>,
     /// A contact instead of --force: "ANGLE_DEG,FORCE_N[,ALPHA_DEG]" (rim angle from +x,
     /// magnitude, inclination to the inward normal); repeat for several.
     #[arg(long, value_name = "SPEC", conflicts_with = "force")]
     pub contact: Vec<String>,
     /// Disk radius R [m].
-    #[arg(long)]
+    #[arg(long, value_parser = crate::cmd::flags::positive)]
     pub radius: f64,
     /// Disk thickness L [m].
-    #[arg(long)]
+    #[arg(long, value_parser = crate::cmd::flags::positive)]
     pub thickness: f64,
     #[command(flatten)]
     pub optics: OpticsArgs,
     /// Image size in pixels (square).
-    #[arg(long, default_value_t = 256)]
+    #[arg(long, default_value_t = 256, value_parser = crate::cmd::flags::count)]
     pub pixels: usize,
     /// Pixel size [m] (overrides the field of view; then --pixels is the image size).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::cmd::flags::positive)]
     pub pixel_size: Option<f64>,
     /// Field of view as a multiple of the diameter (without --pixel-size).
-    #[arg(long, default_value_t = 1.1)]
+    #[arg(long, default_value_t = 1.1, value_parser = crate::cmd::flags::positive)]
     pub field: f64,
     /// Sub-samples per pixel axis (anti-aliasing).
-    #[arg(long, default_value_t = 2)]
+    #[arg(long, default_value_t = 2, value_parser = crate::cmd::flags::count)]
     pub supersample: usize,
     /// Gaussian noise σ added to the image, in units of I₀.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, value_parser = crate::cmd::flags::non_negative)]
     pub noise: f64,
     /// Noise seed.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = crate::cmd::flags::natural_u64)]
     pub seed: u64,
     /// PNG bit depth (8 or 16).
-    #[arg(long, default_value_t = 8)]
+    #[arg(long, default_value_t = 8, value_parser = crate::cmd::flags::bit_depth)]
     pub bit_depth: u8,
     /// Points per side of the stress map CSV.
-    #[arg(long, default_value_t = 101)]
+    #[arg(long, default_value_t = 101, value_parser = crate::cmd::flags::count2)]
     pub map_points: usize,
     /// Output folder.
     #[arg(long)]

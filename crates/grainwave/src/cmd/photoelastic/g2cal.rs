@@ -25,36 +25,36 @@ pub enum VariantKind {
 #[command(allow_negative_numbers = true)]
 pub struct G2calArgs {
     /// Disk radius R [m].
-    #[arg(long)]
+    #[arg(long, value_parser = crate::cmd::flags::positive)]
     pub radius: f64,
     /// Disk thickness L [m].
-    #[arg(long)]
+    #[arg(long, value_parser = crate::cmd::flags::positive)]
     pub thickness: f64,
     #[command(flatten)]
     pub optics: OpticsArgs,
     /// Pixel size [m].
-    #[arg(long)]
+    #[arg(long, value_parser = crate::cmd::flags::positive)]
     pub pixel_size: f64,
     /// Smallest force [N].
-    #[arg(long)]
+    #[arg(long, value_parser = crate::cmd::flags::positive)]
     pub force_min: f64,
     /// Largest force [N].
-    #[arg(long)]
+    #[arg(long, value_parser = crate::cmd::flags::positive)]
     pub force_max: f64,
     /// Number of forces (log-spaced).
-    #[arg(long, default_value_t = 40)]
+    #[arg(long, default_value_t = 40, value_parser = crate::cmd::flags::count2)]
     pub points: usize,
     /// G² variant.
     #[arg(long, value_enum, default_value_t = VariantKind::Daniels4)]
     pub variant: VariantKind,
     /// Mask radius as a fraction of R.
-    #[arg(long, default_value_t = 0.96)]
+    #[arg(long, default_value_t = 0.96, value_parser = crate::cmd::flags::fraction)]
     pub mask: f64,
     /// Relative tolerance of the linear range.
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = 0.05, value_parser = crate::cmd::flags::positive)]
     pub tolerance: f64,
     /// Sub-samples per pixel axis.
-    #[arg(long, default_value_t = 2)]
+    #[arg(long, default_value_t = 2, value_parser = crate::cmd::flags::count)]
     pub supersample: usize,
     /// Output folder.
     #[arg(long)]

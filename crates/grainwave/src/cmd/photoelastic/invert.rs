@@ -32,27 +32,27 @@ pub struct InvertArgs {
     pub image: PathBuf,
     /// Disk centre X,Y in pixels from the image's top-left corner (pixel (c, r) spans
     /// [c, c+1) × [r, r+1)).
-    #[arg(long, value_delimiter = ',', value_name = "X,Y", required = true)]
+    #[arg(long, value_delimiter = ',', value_name = "X,Y", required = true, value_parser = crate::cmd::flags::finite)]
     pub centre_px: Vec<f64>,
     /// Disk radius in pixels.
-    #[arg(long)]
+    #[arg(long, value_parser = crate::cmd::flags::positive)]
     pub radius_px: f64,
     /// Pixel size [m].
-    #[arg(long)]
+    #[arg(long, value_parser = crate::cmd::flags::positive)]
     pub pixel_size: f64,
     /// Disk thickness L [m].
-    #[arg(long)]
+    #[arg(long, value_parser = crate::cmd::flags::positive)]
     pub thickness: f64,
     /// Rim angles of the contacts [degrees], counter-clockwise from the image's +x (right),
     /// with y up (the image's rows run down).
-    #[arg(long, value_delimiter = ',', required_unless_present = "contact_points_px")]
+    #[arg(long, value_delimiter = ',', required_unless_present = "contact_points_px", value_parser = crate::cmd::flags::finite)]
     pub contacts: Vec<f64>,
     /// Contact points instead of --contacts: X1,Y1,X2,Y2,… in pixels (as --centre-px); each
     /// must lie on the rim within --rim-tolerance.
-    #[arg(long, value_delimiter = ',', conflicts_with = "contacts")]
+    #[arg(long, value_delimiter = ',', conflicts_with = "contacts", value_parser = crate::cmd::flags::finite)]
     pub contact_points_px: Vec<f64>,
     /// How far a contact point may lie from the rim, as a fraction of the radius.
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = 0.05, value_parser = crate::cmd::flags::positive)]
     pub rim_tolerance: f64,
     #[command(flatten)]
     pub optics: OpticsArgs,
@@ -60,13 +60,13 @@ pub struct InvertArgs {
     #[arg(long, value_enum, default_value_t = BalanceKind::Exact)]
     pub balance: BalanceKind,
     /// Weight of the penalty rows (--balance penalty).
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, value_parser = crate::cmd::flags::positive)]
     pub balance_weight: f64,
     /// Fit pixels within this fraction of the radius.
-    #[arg(long, default_value_t = 0.96)]
+    #[arg(long, default_value_t = 0.96, value_parser = crate::cmd::flags::fraction)]
     pub mask: f64,
     /// Sub-samples per pixel axis of the forward model.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = crate::cmd::flags::count)]
     pub supersample: usize,
     /// Output folder.
     #[arg(long)]

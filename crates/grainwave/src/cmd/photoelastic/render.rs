@@ -36,16 +36,16 @@ pub struct RenderArgs {
     #[command(flatten)]
     pub optics: OpticsArgs,
     /// Image width [px].
-    #[arg(long, default_value_t = 512)]
+    #[arg(long, default_value_t = 512, value_parser = crate::cmd::flags::count)]
     pub width: usize,
     /// Image height [px] (default: from the aspect ratio of the view).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::cmd::flags::count)]
     pub height: Option<usize>,
     /// The view x0,x1,y0,y1 [m] (default: the first frame's particles plus --margin).
-    #[arg(long, value_delimiter = ',', value_name = "X0,X1,Y0,Y1")]
+    #[arg(long, value_delimiter = ',', value_name = "X0,X1,Y0,Y1", value_parser = crate::cmd::flags::finite)]
     pub view: Option<Vec<f64>>,
     /// Relative margin around the particles.
-    #[arg(long, default_value_t = 0.02)]
+    #[arg(long, default_value_t = 0.02, value_parser = crate::cmd::flags::non_negative)]
     pub margin: f64,
     /// Frames to render, as positions START..END in frames.csv (END exclusive).
     #[arg(long)]
@@ -54,19 +54,19 @@ pub struct RenderArgs {
     #[arg(long, value_enum, default_value_t = MovieFormat::Png)]
     pub format: MovieFormat,
     /// Frame rate of the movie [Hz] (default: from the median spacing of the frame times).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::cmd::flags::positive)]
     pub frame_rate: Option<f64>,
     /// PNG bit depth (8 or 16).
-    #[arg(long, default_value_t = 8)]
+    #[arg(long, default_value_t = 8, value_parser = crate::cmd::flags::bit_depth)]
     pub bit_depth: u8,
     /// Sub-samples per pixel axis.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = crate::cmd::flags::count)]
     pub supersample: usize,
     /// Gaussian noise σ per frame, in units of I₀.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, value_parser = crate::cmd::flags::non_negative)]
     pub noise: f64,
     /// Noise seed (frame k uses seed + k).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = crate::cmd::flags::natural_u64)]
     pub seed: u64,
     /// Also write g2.csv: G² and the summed contact force of every particle in every frame.
     #[arg(long)]

@@ -7,10 +7,10 @@ pub(super) struct DiffArgs {
     /// CINE file, TIFF, PNG, folder of images or glob pattern
     file: PathBuf,
     /// compare every frame with this reference frame instead of its predecessor
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = crate::cmd::flags::index)]
     reference: Option<usize>,
     /// consecutive differences |I(n) − I(n−STEP)|
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = crate::cmd::flags::count)]
     step: usize,
     /// frames to process, `START:END` (file indices, END exclusive)
     #[arg(long, value_name = "A:B")]
@@ -19,7 +19,7 @@ pub(super) struct DiffArgs {
     #[arg(long, default_value = "global:99.5")]
     stretch: String,
     /// write every K-th difference frame as PNG / animation frame
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = crate::cmd::flags::count)]
     every: usize,
     /// do not write the PNG sequence
     #[arg(long)]
@@ -31,7 +31,7 @@ pub(super) struct DiffArgs {
     #[arg(long)]
     apng: bool,
     /// animation playback rate [frames/s]
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, default_value_t = 10.0, value_parser = crate::cmd::flags::positive)]
     fps: f64,
     #[command(flatten)]
     open: OpenArgs,

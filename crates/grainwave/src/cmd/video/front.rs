@@ -13,22 +13,22 @@ pub(super) struct FrontArgs {
     #[arg(long, value_name = "TOML")]
     roi_file: Option<PathBuf>,
     /// object-side scale [m/px] for speeds in m/s
-    #[arg(long, value_name = "M_PER_PX")]
+    #[arg(long, value_name = "M_PER_PX", value_parser = crate::cmd::flags::positive)]
     pixel_scale: Option<f64>,
     /// distance [m] between consecutive ROIs (repeat once per pair); overrides --pixel-scale
-    #[arg(long, value_name = "M")]
+    #[arg(long, value_name = "M", value_parser = crate::cmd::flags::positive)]
     distance: Vec<f64>,
     /// arrival time used for the time of flight: start, threshold, mid, end
     #[arg(long, default_value = "start")]
     pick: PickTime,
     /// detection threshold in baseline standard deviations
-    #[arg(long, default_value_t = 5.0)]
+    #[arg(long, default_value_t = 5.0, value_parser = crate::cmd::flags::positive)]
     k_sigma: f64,
     /// frames the curve must stay above the threshold
-    #[arg(long, default_value_t = 3)]
+    #[arg(long, default_value_t = 3, value_parser = crate::cmd::flags::count)]
     persist: usize,
     /// baseline = the first N frames (default: the pre-trigger frames, else the first 10 %)
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", value_parser = crate::cmd::flags::count)]
     baseline_frames: Option<usize>,
     /// the intensity rises (default) or falls at the arrival
     #[arg(long, value_parser = ["rise", "fall"], default_value = "rise")]
