@@ -165,7 +165,8 @@ fn bad_logs_and_calibrations() {
         ],
         tmp.path(),
     ));
-    assert!(t.contains("pressure.gain"), "{t}");
+    // the flag as typed, not the configuration key it sets
+    assert!(t.contains("--gain") && t.contains("not zero"), "{t}");
     let t = text(&run(
         &[
             "pressure",
