@@ -244,11 +244,10 @@ fn walk(
                 Err(e) => Some((e.kind(), e.to_string())),
             };
             match kind_msg {
-                Some((ErrorKind::ValueValidation, m)) => {
-                    if !(m.contains(&flag) && m.contains("is needed")) {
-                        problems.push(format!("{at} {value}: no range in `{}`", m.trim()));
-                    }
+                Some((ErrorKind::ValueValidation, m)) if !(m.contains(&flag) && m.contains("is needed")) => {
+                    problems.push(format!("{at} {value}: no range in `{}`", m.trim()));
                 }
+                Some((ErrorKind::ValueValidation, _)) => {}
                 Some((ErrorKind::UnknownArgument, m)) => {
                     problems.push(format!("{at} {value}: `{}`", m.trim()));
                 }
