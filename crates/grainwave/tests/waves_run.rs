@@ -202,7 +202,7 @@ window = [0.02, 0.1]
         "dt_s",
         "n_pretrigger",
         "sensor_positions_m",
-        "start_unix_s",
+        "start_simulated_s",
     ] {
         assert!(
             names.contains(&format!("{k}.npy")),
@@ -224,7 +224,9 @@ window = [0.02, 0.1]
     assert_eq!(rec.channel_names, ["near", "far"]);
     assert_eq!(rec.dt_s, 1e-7);
     assert_eq!(rec.t_s[rec.n_pretrigger], 0.0);
-    assert!(rec.start_unix_s.is_some_and(|t| t > 0.0 && t < 6e-4));
+    // simulated time of the trigger, not a date
+    assert!(rec.start_simulated_s.is_some_and(|t| t > 0.0 && t < 6e-4));
+    assert_eq!(rec.start_unix_s, None);
     // the CSV is in PicoScope's layout: names, units, a blank line, data
     let csv = std::fs::read_to_string(out.join("records/record_10000000Hz.csv")).unwrap();
     let lines: Vec<&str> = csv.lines().take(3).collect();
@@ -556,7 +558,7 @@ plots = false
         "∫a dt = {dv} m/s, 2mv/(m+M) = {expect} m/s"
     );
     // the trigger sits at the collision, gap/v0 after the start
-    let t0 = rec.start_unix_s.unwrap();
+    let t0 = rec.start_simulated_s.unwrap();
     assert!((t0 - gap / v0).abs() < 2e-6, "trigger at {t0} s");
     // a mass that is not positive is refused with its key
     let bad = std::fs::read_to_string(&sc)
