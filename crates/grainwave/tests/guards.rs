@@ -342,5 +342,10 @@ fn a_particle_may_not_pass_through_its_neighbours_in_one_step() {
         tmp.path().join("d").to_str().unwrap(),
     ]);
     assert!(!o.status.success(), "{}", text(&o));
-    assert!(text(&o).contains("20000000000000 steps of 3"), "{}", text(&o));
+    let t = text(&o);
+    assert!(
+        t.contains("2.000e13 steps") && t.contains("lower striker.velocity"),
+        "{t}"
+    );
+    assert!(!t.contains("enlarge the step"), "{t}");
 }

@@ -151,24 +151,30 @@ pub fn plan(loaded: &Loaded, opts: &Options) -> Result<Plan, RunError> {
     let steps_f = (duration_s / dt_s).ceil().max(1.0);
     if !(steps_f <= 2e9) {
         let travel_limited = dt_auto && spec.travel_step_s() < shortest / s.simulation.timestep_divisor;
-        let why = if travel_limited {
+        let advice = if travel_limited {
             format!(
-                " (the step is this small because at {:e} m/s a bead may move at most a hundredth of \
-                 its radius per step: lower striker.velocity)",
+                "at {:e} m/s a bead may move at most a hundredth of its radius per step, so the step cannot \
+                 be larger (a larger one would let beads pass through each other): lower striker.velocity \
+                 or shorten simulation.duration",
                 spec.excitation.speed()
             )
-        } else if s.simulation.duration.value().is_none() {
-            " (the automatic duration: the theoretical wave crosses the chain slowly)".to_string()
         } else {
-            String::new()
+            let auto = if s.simulation.duration.value().is_none() {
+                " (the automatic duration: the theoretical wave crosses the chain slowly)"
+            } else {
+                ""
+            };
+            format!(
+                "shorten simulation.duration{auto}, enlarge the step (simulation.timestep, or a smaller \
+                 simulation.timestep_divisor), or check striker.velocity and the material"
+            )
         };
         return Err(loaded
             .error_at(
                 "simulation.duration",
                 format!(
-                    "{duration_s:.4e} s{why} in steps of {dt_s:.4e} s is {steps_f:.3e} steps, more than the 2e9 a run may take: \
-                     shorten simulation.duration, enlarge the step (simulation.timestep, or a smaller \
-                     simulation.timestep_divisor), or check striker.velocity and the material"
+                    "{duration_s:.4e} s in steps of {dt_s:.4e} s is {steps_f:.3e} steps, more than the 2e9 a run \
+                     may take: {advice}"
                 ),
             )
             .into());
