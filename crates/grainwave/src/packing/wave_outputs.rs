@@ -217,7 +217,13 @@ pub fn write_outputs<const D: usize>(
             };
             ax.scatter(&a.distance_m, &ms(&a.arrival_s))
                 .label("arrival (threshold)");
-            ax.scatter(&a.distance_m, &ms(&a.peak_s)).label("first peak");
+            // the peaks are the front only when the fit used them; otherwise (method "arrival",
+            // a wall that keeps pushing) far slabs peak on later, reflected waves
+            let fitted = match fs.speed_method {
+                Some("peak") => "first peak (fitted)",
+                _ => "first peak (not fitted: the front is timed by arrivals)",
+            };
+            ax.scatter(&a.distance_m, &ms(&a.peak_s)).label(fitted);
             if fs.slabs_peak_truncated > 0 {
                 // where the record ends within a rise time of the arrival: no real peak
                 let t_end = slabs.time_s[nt - 1] * 1e3;
