@@ -25,8 +25,11 @@ fn confining_force_n() -> f64 {
     PRESSURE_PA * l[1] * l[2]
 }
 
+/// The normal force of each wall (by name) over time [N].
+type WallForces = Vec<(String, Vec<f64>)>;
+
 /// Runs the example with `sets` into `out`; returns (times, forces per wall name) and the summary.
-fn run(out: &Path, sets: &[&str]) -> (Vec<f64>, Vec<(String, Vec<f64>)>, Value) {
+fn run(out: &Path, sets: &[&str]) -> (Vec<f64>, WallForces, Value) {
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_grainwave"));
     cmd.arg("run")
         .arg(example("microgravity_cell.toml"))
