@@ -419,8 +419,13 @@ impl<const D: usize> System<D> {
             self.simbox.inverse_periodic_lengths(),
         );
         let (p, list) = (&self.particles, &self.neighbors.pairs);
-        let mut best: Option<(u64, String, f64, f64)> = None;
-        let mut see = |a: u64, b: String, ov: f64, r: f64| {
+        // the other body: a particle's id or a wall's index (named only for the largest)
+        enum Other {
+            Particle(u64),
+            Wall(usize),
+        }
+        let mut best: Option<(u64, Other, f64, f64)> = None;
+        let mut see = |a: u64, b: Other, ov: f64, r: f64| {
             if ov > 0.0 && best.as_ref().is_none_or(|x| ov / r > x.2 / x.3) {
                 best = Some((a, b, ov, r));
             }
@@ -435,25 +440,26 @@ impl<const D: usize> System<D> {
                 let (a, b) = if p.tag[i] < p.tag[j] { (i, j) } else { (j, i) };
                 see(
                     p.tag[a],
-                    format!("particle {}", p.tag[b]),
+                    Other::Particle(p.tag[b]),
                     ov,
                     p.radius[i].min(p.radius[j]),
                 );
             }
         }
-        for (w, wl) in self.walls.iter().zip(&self.neighbors.walls) {
+        for (k, (w, wl)) in self.walls.iter().zip(&self.neighbors.walls).enumerate() {
             for &i in &wl.i {
                 let i = i as usize;
                 let dist: f64 = (0..D).map(|c| (w.point[c] - p.pos[c][i]) * w.normal[c]).sum();
-                see(
-                    p.tag[i],
-                    format!("wall `{}`", w.name),
-                    p.radius[i] - dist,
-                    p.radius[i],
-                );
+                see(p.tag[i], Other::Wall(k), p.radius[i] - dist, p.radius[i]);
             }
         }
-        best
+        best.map(|(a, b, ov, r)| {
+            let b = match b {
+                Other::Particle(t) => format!("particle {t}"),
+                Other::Wall(k) => format!("wall `{}`", self.walls[k].name),
+            };
+            (a, b, ov, r)
+        })
     }
 
     /// Refuses a state whose largest overlap exceeds [`MAX_INITIAL_OVERLAP`] of the smaller
