@@ -15,7 +15,6 @@
 
 pub mod atomic;
 pub mod benchfile;
-pub mod checkpoint;
 pub mod cleanup;
 pub mod csv;
 pub mod error;
@@ -25,7 +24,6 @@ pub mod npz;
 pub mod outdir;
 pub mod plot;
 pub mod provenance;
-pub mod scenario;
 pub mod state;
 pub mod statefile;
 pub mod vtk;

@@ -75,7 +75,7 @@ fn keyed<E: pyo3::PyTypeInfo>(
 }
 
 /// A scenario error.
-pub fn scenario(e: grainwave_io::scenario::ScenarioError) -> PyErr {
+pub fn scenario(e: grainwave_sim::scenario::ScenarioError) -> PyErr {
     let message = e.to_string();
     keyed::<ScenarioError>(message, e.key.clone(), Some(e.location.clone()), e.help.clone())
 }
@@ -153,8 +153,8 @@ pub fn dem(e: grainwave_dem::DemError) -> PyErr {
 }
 
 /// Errors of a run or sweep.
-pub fn run(e: grainwave::RunError) -> PyErr {
-    use grainwave::RunError as E;
+pub fn run(e: grainwave_sim::RunError) -> PyErr {
+    use grainwave_sim::RunError as E;
     use miette::Diagnostic;
     let help = e.help().map(|h| h.to_string());
     match e {

@@ -1,8 +1,8 @@
 //! The native module `grainwave._grainwave` behind the Python package `grainwave`
 //! (`python/grainwave/`). It wraps the library crates, never re-implements them:
 //!
-//! - [`scenario`], [`run`], [`sweep`]: scenarios, runs and sweeps (`grainwave::chain`,
-//!   `grainwave::packing`, `grainwave::sweep`).
+//! - [`scenario`], [`run`], [`sweep`]: scenarios, runs and sweeps (`grainwave_sim::chain`,
+//!   `grainwave_sim::packing`, `grainwave_sim::sweep`).
 //! - [`signal`], [`record`], [`tof`]: filters, pickers, records, time of flight and fits
 //!   (`grainwave-signal`).
 //! - [`video`]: CINE files and image sequences, ROI sums, fronts (`grainwave-video`).

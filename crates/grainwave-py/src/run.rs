@@ -2,13 +2,13 @@
 use crate::convert::{arr1, arr1_opt, arr2, to_py};
 use crate::errors::{self, catch, guard, panicked};
 use crate::progress::Reporter;
-use grainwave::RunError;
-use grainwave::chain::{self, Options, summary::Summary};
-use grainwave::packing::{self, summary::PackingSummary};
 use grainwave_dem::System;
 use grainwave_dem::measure::{Body, WallSeries};
 use grainwave_io::outdir::OutDir;
-use grainwave_io::scenario::Loaded;
+use grainwave_sim::RunError;
+use grainwave_sim::chain::{self, Options, summary::Summary};
+use grainwave_sim::packing::{self, summary::PackingSummary};
+use grainwave_sim::scenario::Loaded;
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};

@@ -3,9 +3,9 @@
 use crate::convert::{self, py_to_toml, toml_to_py};
 use crate::errors::{self, guard};
 use crate::run::PyRun;
-use grainwave::chain::{self, Options};
-use grainwave::packing;
-use grainwave_io::scenario::{self, Loaded};
+use grainwave_sim::chain::{self, Options};
+use grainwave_sim::packing;
+use grainwave_sim::scenario::{self, Loaded};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
 use std::path::PathBuf;

@@ -1,17 +1,17 @@
-//! Sweeps: the Cartesian grid of swept keys (`grainwave::sweep::{parse_axis, grid}`), each
+//! Sweeps: the Cartesian grid of swept keys (`grainwave_sim::sweep::{parse_axis, grid}`), each
 //! variant planned, simulated and summarised by the library, in parallel on a thread pool,
 //! without the GIL; Ctrl-C stops every variant. `out` writes the folder of
-//! `grainwave sweep` (`grainwave::sweep::write`: sweep.csv, plots, summary.json, and each
+//! `grainwave sweep` (`grainwave_sim::sweep::write`: sweep.csv, plots, summary.json, and each
 //! variant's summary and resolved scenario under runs/NNNN/).
 use crate::convert::{arr1_opt, py_to_toml, to_py};
 use crate::errors::{self, catch, guard};
 use crate::progress::Reporter;
 use crate::scenario::PyScenario;
-use grainwave::chain::{self, Options, summary::Summary};
-use grainwave::packing;
-use grainwave::sweep::{self, Axis, Row, Scale};
 use grainwave_io::outdir::OutDir;
-use grainwave_io::scenario;
+use grainwave_sim::chain::{self, Options, summary::Summary};
+use grainwave_sim::packing;
+use grainwave_sim::scenario;
+use grainwave_sim::sweep::{self, Axis, Row, Scale};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
 use rayon::prelude::*;
@@ -128,7 +128,7 @@ fn run_variant(
 
 /// The value of `key` in a variant's sets, as a Python object (a number when it is one).
 fn set_value<'py>(py: Python<'py>, raw: &str) -> PyResult<Bound<'py, PyAny>> {
-    let v = grainwave_io::scenario::overrides::parse_value(raw);
+    let v = grainwave_sim::scenario::overrides::parse_value(raw);
     crate::convert::toml_to_py(py, &v)
 }
 

@@ -213,13 +213,13 @@ fn bad_checkpoints_and_other_scenarios_are_refused_naming_file_and_reason() {
     let e = resume(&cut, &[]);
     assert!(e.contains("cut.npz") && e.contains("truncated"), "{e}");
     // another format version
-    let mut f = grainwave_io::checkpoint::read(&cp).unwrap();
+    let mut f = grainwave_sim::checkpoint::read(&cp).unwrap();
     f.checkpoint.arrays.insert(
         "format".into(),
         grainwave_dem::CheckpointArray::Str(vec!["grainwave.checkpoint.v7".into()]),
     );
     let v7 = tmp.path().join("v7.npz");
-    grainwave_io::checkpoint::write(&v7, &f).unwrap();
+    grainwave_sim::checkpoint::write(&v7, &f).unwrap();
     let e = resume(&v7, &[]);
     assert!(
         e.contains("v7.npz") && e.contains("v7") && e.contains("grainwave.checkpoint.v1"),

@@ -14,7 +14,7 @@
 //!
 //! The checkpoint is a table of named one-dimensional arrays ([`CheckpointArray`]); vector
 //! quantities have one array per component (`position_x`, `position_y`, ...).
-//! `grainwave_io::checkpoint` writes it as a `.npz` archive.
+//! `grainwave_sim::checkpoint` writes it as a `.npz` archive.
 use super::System;
 use crate::DemError;
 use crate::forces::frictional::History;

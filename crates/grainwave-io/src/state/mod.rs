@@ -12,14 +12,15 @@
 pub mod csv;
 pub mod lammps;
 pub mod npz;
-pub mod plots;
 pub mod stress_strain;
-pub mod system;
 
 use crate::IoError;
 use std::path::Path;
 
-pub use grainwave_dem::particles::MAX_PARTICLE_ID;
+/// The largest particle id a state file may hold: `i64::MAX` (LAMMPS's `tagint` with
+/// `-DLAMMPS_BIGBIG`), the same as the engine's `grainwave_dem::particles::MAX_PARTICLE_ID`
+/// (a grainwave-sim test checks that the two agree).
+pub const MAX_PARTICLE_ID: u64 = i64::MAX as u64;
 
 /// The box of a state, when the file records it.
 #[derive(Debug, Clone, PartialEq, Default)]

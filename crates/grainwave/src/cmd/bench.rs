@@ -1,5 +1,5 @@
 //! `grainwave bench`: throughput benchmarks.
-use grainwave::bench;
+use grainwave_sim::bench;
 
 /// Arguments of `grainwave bench`.
 #[derive(clap::Args, Debug)]

@@ -2,13 +2,13 @@
 //! run `[[prepare.steps]]`, write the state (CSV, `.npz` or LAMMPS data, by extension; `--out`
 //! repeatable) and a report folder with `summary.json` (packing fraction, Z with and without
 //! rattlers, stress, p/E*, overlap and force distributions, fabric, residual forces, every
-//! step) and plots. The logic lives in `grainwave_io::scenario::prepare` and
+//! step) and plots. The logic lives in `grainwave_sim::scenario::prepare` and
 //! `grainwave_dem::prepare`.
 use grainwave_dem::prepare::stats;
 use grainwave_io::outdir::OutDir;
 use grainwave_io::provenance::Provenance;
-use grainwave_io::scenario::{self, Loaded, packing, prepare};
 use grainwave_io::state::{self, Format};
+use grainwave_sim::scenario::{self, Loaded, packing, prepare};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -118,7 +118,7 @@ fn prepare_d<const D: usize>(args: &Args, loaded: &Loaded) -> miette::Result<()>
         return Err(miette::miette!("{msg}"));
     }
     let st = stats::stats(&sys);
-    let table = state::system::table(&sys);
+    let table = grainwave_sim::system_state::table(&sys);
     let mut written = Vec::new();
     for o in &args.out {
         state::write(o, &table)?;
@@ -126,11 +126,12 @@ fn prepare_d<const D: usize>(args: &Args, loaded: &Loaded) -> miette::Result<()>
     }
     let mut plots = Vec::new();
     if !args.no_plots {
-        let f = state::plots::force_distribution(&st, out.path(), "force_distribution")
+        let f = grainwave_sim::packing_plots::force_distribution(&st, out.path(), "force_distribution")
             .map_err(miette::Report::new)?;
         plots.push(f.png.file_name().map(|s| s.to_string_lossy().to_string()));
         if sys.particles.len() <= 20_000 {
-            let p = state::plots::packing(&sys, out.path(), "packing").map_err(miette::Report::new)?;
+            let p = grainwave_sim::packing_plots::packing(&sys, out.path(), "packing")
+                .map_err(miette::Report::new)?;
             plots.push(p.png.file_name().map(|s| s.to_string_lossy().to_string()));
         }
     }

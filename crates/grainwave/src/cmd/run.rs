@@ -1,10 +1,10 @@
 //! `grainwave run SCENARIO.toml`: simulate a scenario and write its run folder.
-use grainwave::chain::{
+use grainwave_io::outdir::OutDir;
+use grainwave_sim::chain::{
     self, Options,
     summary::{Summary, TimestepCheck},
 };
-use grainwave_io::outdir::OutDir;
-use grainwave_io::scenario;
+use grainwave_sim::scenario;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 
@@ -106,8 +106,8 @@ pub fn run(args: Args) -> miette::Result<()> {
 
 /// `grainwave run` for a 2-D/3-D scenario.
 fn run_packing<const D: usize>(args: &Args, loaded: &scenario::Loaded, opts: &Options) -> miette::Result<()> {
-    use grainwave::packing;
-    use grainwave::packing::restart::{Every, Resume};
+    use grainwave_sim::packing;
+    use grainwave_sim::packing::restart::{Every, Resume};
     let every = args
         .checkpoint_every
         .as_deref()

@@ -1,7 +1,7 @@
 //! `grainwave sweep SCENARIO.toml --set KEY=V1,V2,...`: a grid of variants in parallel.
-use grainwave::chain::Options;
-use grainwave::sweep::{self, Scale};
 use grainwave_io::outdir::OutDir;
+use grainwave_sim::chain::Options;
+use grainwave_sim::sweep::{self, Scale};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 
@@ -69,7 +69,7 @@ pub fn run(args: Args) -> miette::Result<()> {
         );
     }
     // fail early on a broken scenario
-    grainwave_io::scenario::load(&args.scenario, &fixed)?;
+    grainwave_sim::scenario::load(&args.scenario, &fixed)?;
     let stem = args
         .scenario
         .file_stem()

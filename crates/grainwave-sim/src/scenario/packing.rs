@@ -461,7 +461,8 @@ pub fn to_packing<const D: usize>(l: &Loaded, base_dir: &Path) -> Result<Packing
         } else {
             base_dir.join(file)
         };
-        let t = crate::state::read(&path, D).map_err(|e| l.error_at("particles.file", e.to_string()))?;
+        let t =
+            grainwave_io::state::read(&path, D).map_err(|e| l.error_at("particles.file", e.to_string()))?;
         let names: Vec<&str> = s.species.iter().map(|sp| sp.name.as_str()).collect();
         for i in 0..t.len() {
             let sp = match t

@@ -3,9 +3,9 @@
 //! packing (`[prepare]`) or starts from a state file that `grainwave prepare` wrote with its
 //! report folder beside it.
 use crate::RunError;
+use crate::scenario::{Loaded, prepare};
 use grainwave_dem::SystemBuilder;
 use grainwave_dem::prepare::stats;
-use grainwave_io::scenario::{Loaded, prepare};
 use serde_json::{Value, json};
 use std::path::Path;
 

@@ -6,7 +6,7 @@ pub enum RunError {
     /// The scenario is invalid.
     #[error(transparent)]
     #[diagnostic(transparent)]
-    Scenario(#[from] grainwave_io::scenario::ScenarioError),
+    Scenario(#[from] crate::scenario::ScenarioError),
     /// The engine refused the setup or the run went unstable.
     #[error(transparent)]
     #[diagnostic(transparent)]

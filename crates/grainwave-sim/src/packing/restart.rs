@@ -5,9 +5,9 @@
 //! resumed run start at the resume time.
 use super::{Observer, Plan};
 use crate::RunError;
+use crate::checkpoint::{self, CheckpointFile};
+use crate::scenario::physics;
 use grainwave_dem::System;
-use grainwave_io::checkpoint::{self, CheckpointFile};
-use grainwave_io::scenario::physics;
 use std::path::{Path, PathBuf};
 
 /// The checkpoint file name inside a run folder.

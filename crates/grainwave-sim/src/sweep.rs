@@ -2,9 +2,10 @@
 //! Cartesian grid), run in parallel over cores. A failed variant is a row with its error.
 use crate::RunError;
 use crate::chain::{self, Options};
+use crate::scenario;
 use grainwave_dem::measure::fit;
+use grainwave_io::atomic;
 use grainwave_io::plot::{Color, Figure, Marker};
-use grainwave_io::{atomic, scenario};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -428,7 +429,7 @@ pub fn write(rows: &[Row], axes: &[Axis], plot: &SpeedPlot, dir: &Path) -> Resul
         };
         let unit = match &plot.against {
             Some(path) => path.rsplit('_').next().and_then(summary_unit).unwrap_or("—"),
-            None => grainwave_io::scenario::keys::KEYS
+            None => crate::scenario::keys::KEYS
                 .iter()
                 .find(|k| k.key == first.key)
                 .map_or("—", |k| k.unit),

@@ -9,10 +9,7 @@ use std::path::Path;
 
 /// Checks what [`run`] would build (sensors, front) without running, so a bad key fails
 /// before an output folder exists.
-pub fn check<const D: usize>(
-    loaded: &grainwave_io::scenario::Loaded,
-    plan: &Plan<D>,
-) -> Result<(), RunError> {
+pub fn check<const D: usize>(loaded: &crate::scenario::Loaded, plan: &Plan<D>) -> Result<(), RunError> {
     let sys = super::build(plan)?;
     waves::build_sensors(loaded, &sys)?;
     waves::build_front(loaded, &sys, plan.timescales.contact_time())?;
@@ -33,7 +30,7 @@ pub struct Control {
 /// during the run); without, only the summary is made. `progress(step, steps)` may return
 /// `false` to interrupt.
 pub fn run<const D: usize>(
-    loaded: &grainwave_io::scenario::Loaded,
+    loaded: &crate::scenario::Loaded,
     plan: &Plan<D>,
     dir: Option<&Path>,
     progress: &mut dyn FnMut(u64, u64) -> bool,
@@ -45,7 +42,7 @@ pub fn run<const D: usize>(
 /// the freshly built system, then the checkpoint is restored: their records start at the
 /// resume time).
 pub fn run_with<const D: usize>(
-    loaded: &grainwave_io::scenario::Loaded,
+    loaded: &crate::scenario::Loaded,
     plan: &Plan<D>,
     dir: Option<&Path>,
     control: &Control,

@@ -3,9 +3,9 @@
 use super::Outcome;
 use super::summary::{Summary, contact_peak_forces};
 use crate::RunError;
+use crate::scenario::values::AutoOr;
 use grainwave_dem::measure::Body;
 use grainwave_io::npz::NpzWriter;
-use grainwave_io::scenario::values::AutoOr;
 use grainwave_io::{IoError, atomic};
 use std::io::Write;
 use std::path::{Path, PathBuf};

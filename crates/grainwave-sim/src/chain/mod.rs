@@ -9,11 +9,11 @@ pub mod summary;
 pub mod theory;
 
 use crate::RunError;
+use crate::scenario::{Loaded, schema::IntegratorName};
 use grainwave_dem::chain::{ChainLayout, ChainSpec, Excitation, tangent_stiffness};
 use grainwave_dem::contact::PairKind;
 use grainwave_dem::measure::{Arrivals, ContactEvents, EnergyMonitor, TimeSeries, WallSeries};
 use grainwave_dem::{Integrator, System};
-use grainwave_io::scenario::{Loaded, schema::IntegratorName};
 
 /// Options of a run that are not part of the scenario.
 #[derive(Debug, Clone, Copy, Default)]
@@ -77,7 +77,7 @@ pub struct Plan {
 /// Resolves the automatic settings and checks the step.
 pub fn plan(loaded: &Loaded, opts: &Options) -> Result<Plan, RunError> {
     let s = &loaded.scenario;
-    let spec = grainwave_io::scenario::chain::to_chain_spec(loaded)?;
+    let spec = crate::scenario::chain::to_chain_spec(loaded)?;
     let integrator = match s.simulation.integrator {
         IntegratorName::VelocityVerlet => Integrator::VelocityVerlet,
         IntegratorName::Euler => Integrator::Euler,

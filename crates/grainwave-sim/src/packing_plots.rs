@@ -1,13 +1,13 @@
-//! Pictures of a prepared state (PNG + SVG through [`crate::plot`]):
+//! Pictures of a prepared state (PNG + SVG through [`grainwave_io::plot`]):
 //!
 //! - [`force_distribution`]: P(f/⟨f⟩) on a log axis with the exponential tail e^(−f/⟨f⟩)
 //!   for reference (Radjai et al., PRL 77, 274 (1996); Mueth, Jaeger & Nagel, PRE 57 (1998)).
 //! - [`packing`]: the particles as outlines and the contact force network, line width by
 //!   force class (f < ⟨f⟩, ⟨f⟩ ≤ f < 2⟨f⟩, f ≥ 2⟨f⟩). 3-D states are projected on x–y.
-use crate::plot::{Color, Figure, PlotError, Saved};
 use grainwave_dem::System;
 use grainwave_dem::prepare::PackingStats;
 use grainwave_dem::prepare::contacts::contacts;
+use grainwave_io::plot::{Color, Figure, PlotError, Saved};
 use std::path::Path;
 
 /// Writes `<stem>.png/.svg`: the force distribution of `st`.

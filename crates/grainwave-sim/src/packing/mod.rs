@@ -16,10 +16,10 @@ pub mod waves;
 
 use crate::RunError;
 use crate::chain::Options;
+use crate::scenario::{Loaded, prepare};
 use grainwave_dem::measure::interp::PeakTracker;
 use grainwave_dem::measure::{EnergyMonitor, WallSeries};
 use grainwave_dem::{ContactTimescales, Integrator, System, SystemBuilder};
-use grainwave_io::scenario::{Loaded, prepare};
 
 /// Something that watches a run step by step.
 pub trait Observer<const D: usize> {
@@ -69,7 +69,7 @@ pub struct Plan<const D: usize> {
 /// Builds the packing, resolves the automatic step and checks a given one.
 pub fn plan<const D: usize>(loaded: &Loaded, opts: &Options) -> Result<Plan<D>, RunError> {
     let s = &loaded.scenario;
-    // [[prepare.steps]] run here, before the wave (grainwave_io::scenario::prepare)
+    // [[prepare.steps]] run here, before the wave (crate::scenario::prepare)
     let prepare_started = std::time::Instant::now();
     let generated = s.prepare.is_some();
     let (setup, prepared) = prepare::prepared_packing::<D>(loaded, &loaded.base_dir())?;
@@ -78,12 +78,10 @@ pub fn plan<const D: usize>(loaded: &Loaded, opts: &Options) -> Result<Plan<D>, 
     // time the contacts on a provisional build
     let mut probe = setup.builder.clone();
     probe.dt(1.0);
-    let sys = probe
-        .build()
-        .map_err(|e| grainwave_io::scenario::dem_error(loaded, e))?;
+    let sys = probe.build().map_err(|e| crate::scenario::dem_error(loaded, e))?;
     // two particles at one place, or a misplaced one: named now, not as an unstable step 1
     sys.check_initial_overlaps()
-        .map_err(|e| grainwave_io::scenario::dem_error(loaded, e))?;
+        .map_err(|e| crate::scenario::dem_error(loaded, e))?;
     // open contacts close at the excitation speed, or at what gravity gives over the box
     let g = sys.gravity.at(0.0).iter().map(|x| x * x).sum::<f64>().sqrt();
     let height = s

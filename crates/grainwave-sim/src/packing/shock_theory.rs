@@ -2,8 +2,8 @@
 //! packing's own measured uniaxial stress–strain curve (physics.md §5, continuum form;
 //! [`grainwave_theory::shock::StressStrainCurve`]), U² = Δσ/(ρΔε), Δε = u_p/U.
 use crate::RunError;
+use crate::scenario::Loaded;
 use grainwave_dem::{System, WallMotion};
-use grainwave_io::scenario::Loaded;
 use grainwave_io::state::stress_strain::StressStrain;
 use grainwave_theory::shock::StressStrainCurve;
 use std::path::PathBuf;

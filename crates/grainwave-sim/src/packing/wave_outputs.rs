@@ -2,10 +2,10 @@
 //! the front's tables and plots.
 use crate::RunError;
 use crate::chain::outputs::num;
+use crate::scenario::Loaded;
+use crate::scenario::schema_waves::*;
 use grainwave_dem::measure::Sensor;
 use grainwave_dem::measure::slabs::{self};
-use grainwave_io::scenario::Loaded;
-use grainwave_io::scenario::schema_waves::*;
 use grainwave_io::{IoError, atomic};
 use std::io::Write;
 use std::path::Path;

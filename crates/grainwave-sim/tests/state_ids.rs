@@ -3,9 +3,9 @@
 //! each particle's id with its own position, velocity and radius; checkpoints carry the ids;
 //! bad ids are refused with the file and the line.
 use grainwave_dem::System;
-use grainwave_io::checkpoint::{self, CheckpointFile};
-use grainwave_io::scenario::{self, packing::to_packing};
 use grainwave_io::state::{self, StateTable};
+use grainwave_sim::checkpoint::{self, CheckpointFile};
+use grainwave_sim::scenario::{self, packing::to_packing};
 use std::path::Path;
 
 const R: f64 = 1e-3;

@@ -946,8 +946,8 @@ pub const KEYS: &[KeyDoc] = &[
 /// `docs/scenario.md`, generated from [`KEYS`].
 pub fn markdown() -> String {
     let mut out = String::from(
-        "# Scenario keys\n\n<!-- generated from crates/grainwave-io/src/scenario/keys.rs; a test keeps it current: \
-         regenerate with `GRAINWAVE_UPDATE_DOCS=1 cargo test -p grainwave-io scenario_doc` -->\n\n\
+        "# Scenario keys\n\n<!-- generated from crates/grainwave-sim/src/scenario/keys.rs; a test keeps it current: \
+         regenerate with `GRAINWAVE_UPDATE_DOCS=1 cargo test -p grainwave-sim scenario_doc` -->\n\n\
          A scenario is a TOML file. Unknown keys are errors. Every key can be overridden from the command line \
          with `--set KEY=VALUE` (VALUE is read as TOML, else as a string; array entries by index, e.g. \
          `walls.0.velocity=0.5`). SI units throughout.\n",

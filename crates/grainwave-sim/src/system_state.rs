@@ -1,9 +1,9 @@
 //! A [`StateTable`] from an engine [`System`]: the particles in input order with their ids,
 //! the species table, the box (open axes take the extent of the walls or particles, see
 //! [`grainwave_dem::prepare::cell::Cell`]) and the time.
-use super::{StateBox, StateTable};
 use grainwave_dem::System;
 use grainwave_dem::prepare::cell::Cell;
+use grainwave_io::state::{StateBox, StateTable};
 
 /// The state of `sys`, with every column (masses included, for the LAMMPS format).
 ///

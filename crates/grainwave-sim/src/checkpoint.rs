@@ -17,10 +17,10 @@
 //! while writing leaves the previous checkpoint intact. Reading checks the zip's CRCs (a
 //! truncated or corrupted file is an error naming the file), the format version and every
 //! array's type.
-use crate::IoError;
-use crate::npy::{NpyArray, NpyData};
-use crate::npz::{self, NpzWriter};
 use grainwave_dem::{CHECKPOINT_FORMAT, Checkpoint, CheckpointArray};
+use grainwave_io::IoError;
+use grainwave_io::npy::{NpyArray, NpyData};
+use grainwave_io::npz::{self, NpzWriter};
 use std::path::Path;
 
 /// A checkpoint with what it was written for.

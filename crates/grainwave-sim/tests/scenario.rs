@@ -1,5 +1,5 @@
 //! Scenario parsing: defaults, overrides, errors that name file/line/key, the key table.
-use grainwave_io::scenario::{self, keys};
+use grainwave_sim::scenario::{self, keys};
 use std::collections::BTreeSet;
 
 const BASE: &str = r#"
@@ -453,13 +453,13 @@ points = 4
 #[test]
 fn prepare_keys_are_checked_at_load() {
     let l = scenario::load_str("p.toml", FULL_PREPARE, &[]).expect("the prepare example loads");
-    let setup = grainwave_io::scenario::packing::to_packing::<2>(&l, std::path::Path::new(".")).unwrap();
+    let setup = grainwave_sim::scenario::packing::to_packing::<2>(&l, std::path::Path::new(".")).unwrap();
     assert_eq!(setup.builder.particles().len(), 8 + 30);
     // the same seed gives the same placement; another seed another one
-    let again = grainwave_io::scenario::packing::to_packing::<2>(&l, std::path::Path::new(".")).unwrap();
+    let again = grainwave_sim::scenario::packing::to_packing::<2>(&l, std::path::Path::new(".")).unwrap();
     assert_eq!(again.builder.particles().pos, setup.builder.particles().pos);
     let l2 = scenario::load_str("p.toml", FULL_PREPARE, &["prepare.seed=8".into()]).unwrap();
-    let other = grainwave_io::scenario::packing::to_packing::<2>(&l2, std::path::Path::new(".")).unwrap();
+    let other = grainwave_sim::scenario::packing::to_packing::<2>(&l2, std::path::Path::new(".")).unwrap();
     assert_ne!(other.builder.particles().pos, setup.builder.particles().pos);
     let bad = |sets: &[&str], want: &[&str]| {
         let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
@@ -663,6 +663,6 @@ fn scenario_doc_is_current() {
     let have = std::fs::read_to_string(&path).unwrap_or_default();
     assert!(
         have == want,
-        "docs/scenario.md is stale: run GRAINWAVE_UPDATE_DOCS=1 cargo test --release -p grainwave-io scenario_doc"
+        "docs/scenario.md is stale: run GRAINWAVE_UPDATE_DOCS=1 cargo test --release -p grainwave-sim scenario_doc"
     );
 }

@@ -4,12 +4,12 @@
 use super::Observer;
 use crate::RunError;
 use crate::chain::outputs::num;
+use crate::scenario::Loaded;
+use crate::scenario::schema_packing::vector_of;
+use crate::scenario::schema_waves::*;
 use grainwave_dem::measure::slabs::{SlabQuantity, SlabSpec, Slabs};
 use grainwave_dem::measure::{Sensor, SensorKind, contacts};
 use grainwave_dem::{Shape, System};
-use grainwave_io::scenario::Loaded;
-use grainwave_io::scenario::schema_packing::vector_of;
-use grainwave_io::scenario::schema_waves::*;
 use grainwave_io::{IoError, atomic};
 use std::io::Write;
 use std::path::PathBuf;
@@ -158,7 +158,7 @@ pub fn build_sensors<const D: usize>(l: &Loaded, sys: &System<D>) -> Result<Vec<
         };
         let r = s.rate.unwrap_or(rate);
         let sensor =
-            Sensor::new(s.name.clone(), kind, r, sys).map_err(|e| grainwave_io::scenario::dem_error(l, e))?;
+            Sensor::new(s.name.clone(), kind, r, sys).map_err(|e| crate::scenario::dem_error(l, e))?;
         out.push((sensor, r));
     }
     // the trigger channel must exist before hours are spent on the run
@@ -277,7 +277,7 @@ pub fn build_front<const D: usize>(
         cross_section_m2: cross,
     };
     Ok(Some(
-        Slabs::new(spec, sys).map_err(|e| grainwave_io::scenario::dem_error(l, e))?,
+        Slabs::new(spec, sys).map_err(|e| crate::scenario::dem_error(l, e))?,
     ))
 }
 

@@ -1,8 +1,8 @@
 //! The front measured by slabs: speed from arrivals or peaks, amplitude and its decay.
+use crate::scenario::Loaded;
+use crate::scenario::schema_waves::*;
 use grainwave_dem::measure::fit;
 use grainwave_dem::measure::slabs::{self, SlabQuantity, Slabs};
-use grainwave_io::scenario::Loaded;
-use grainwave_io::scenario::schema_waves::*;
 use serde::Serialize;
 
 /// The measured front.
