@@ -26,6 +26,7 @@ pub mod packing;
 pub mod packing_plots;
 pub mod scenario;
 pub mod spacetime;
+pub mod step;
 pub mod sweep;
 pub mod system_state;
 

@@ -22,30 +22,9 @@ pub struct Options {
     pub force: bool,
 }
 
-/// Time scales of the chain's contacts [s].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Timescales {
-    /// shortest binary contact time at the excitation speed, over the open contacts
-    pub collision_s: Option<f64>,
-    /// shortest period 2π/ω of a statically closed contact (linearised)
-    pub static_period_s: Option<f64>,
-}
-
-impl Timescales {
-    /// The shorter time scale: min(collision time, static period).
-    pub fn shortest(&self) -> f64 {
-        self.collision_s
-            .unwrap_or(f64::INFINITY)
-            .min(self.static_period_s.unwrap_or(f64::INFINITY))
-    }
-
-    /// The contact time a step is compared with: min(collision time, half a static period).
-    pub fn contact_time(&self) -> f64 {
-        self.collision_s
-            .unwrap_or(f64::INFINITY)
-            .min(0.5 * self.static_period_s.unwrap_or(f64::INFINITY))
-    }
-}
+/// The contacts' time scales of a chain: the engine's own type, so that chains and packings
+/// share [`crate::step`]'s rule.
+pub type Timescales = grainwave_dem::system::ContactTimescales;
 
 /// Everything decided before the run.
 #[derive(Debug, Clone)]
@@ -74,6 +53,9 @@ pub struct Plan {
     pub warnings: Vec<String>,
 }
 
+/// The most steps a chain run may take.
+pub const MAX_CHAIN_STEPS: f64 = 2e9;
+
 /// Resolves the automatic settings and checks the step.
 pub fn plan(loaded: &Loaded, opts: &Options) -> Result<Plan, RunError> {
     let s = &loaded.scenario;
@@ -86,7 +68,7 @@ pub fn plan(loaded: &Loaded, opts: &Options) -> Result<Plan, RunError> {
     // the layout does not depend on the step
     let (_, layout) = spec.build(1.0, integrator)?;
     let timescales = timescales(&spec, &layout);
-    let shortest = timescales.shortest();
+    let shortest = timescales.shortest().unwrap_or(f64::INFINITY);
     if !shortest.is_finite() {
         return Err(loaded
             .error_at(
@@ -95,29 +77,17 @@ pub fn plan(loaded: &Loaded, opts: &Options) -> Result<Plan, RunError> {
             )
             .into());
     }
-    let (dt_s, dt_auto) = match s.simulation.timestep.value() {
-        // a fast striker or piston shrinks the step rather than passing through the chain
-        None => (
-            (shortest / s.simulation.timestep_divisor).min(spec.travel_step_s()),
-            true,
-        ),
-        Some(dt) => {
-            let tc = timescales.contact_time();
-            if dt > tc / 5.0 {
-                if !opts.force {
-                    return Err(RunError::Timestep {
-                        dt_s: dt,
-                        contact_s: tc,
-                        limit_s: tc / 5.0,
-                    });
-                }
-                warnings.push(format!(
-                    "WARNING: the time step {dt:e} s exceeds a fifth of the contact time {tc:e} s (--force): results are unreliable"
-                ));
-            }
-            (dt, false)
-        }
-    };
+    // a fast striker or piston shrinks the step rather than passing through the chain
+    let step = crate::step::choose(&crate::step::StepRequest {
+        requested_s: s.simulation.timestep.value(),
+        divisor: s.simulation.timestep_divisor,
+        timescales,
+        travel_s: spec.travel_step_s(),
+        force: opts.force,
+    })
+    .map_err(|p| crate::step::run_error(loaded, p))?;
+    warnings.extend(step.warning);
+    let (dt_s, dt_auto) = (step.dt_s, step.auto);
     if !(dt_s.is_finite() && dt_s > 0.0) {
         return Err(loaded
             .error_at(
@@ -148,9 +118,8 @@ pub fn plan(loaded: &Loaded, opts: &Options) -> Result<Plan, RunError> {
             1.3 * length / v + 2.0 * shortest
         }
     };
-    let steps_f = (duration_s / dt_s).ceil().max(1.0);
-    if !(steps_f <= 2e9) {
-        let travel_limited = dt_auto && spec.travel_step_s() < shortest / s.simulation.timestep_divisor;
+    if let Err(steps_f) = crate::step::step_count(duration_s, dt_s, MAX_CHAIN_STEPS) {
+        let travel_limited = step.travel_limited;
         let advice = if travel_limited {
             format!(
                 "at {:e} m/s a bead may move at most a hundredth of its radius per step, so the step cannot \
@@ -179,7 +148,7 @@ pub fn plan(loaded: &Loaded, opts: &Options) -> Result<Plan, RunError> {
             )
             .into());
     }
-    let steps = steps_f as u64;
+    let steps = crate::step::step_count(duration_s, dt_s, MAX_CHAIN_STEPS).unwrap_or(1);
     let sample_every = match s.output.interval.value() {
         Some(dt) => ((dt / dt_s).round() as u64).max(1),
         None => (steps / s.output.frames as u64).max(1),

@@ -66,6 +66,9 @@ pub struct Plan<const D: usize> {
     pub prepare: Option<serde_json::Value>,
 }
 
+/// The most steps a 2-D/3-D run may take.
+pub const MAX_PACKING_STEPS: f64 = 4e9;
+
 /// Builds the packing, resolves the automatic step and checks a given one.
 pub fn plan<const D: usize>(loaded: &Loaded, opts: &Options) -> Result<Plan<D>, RunError> {
     let s = &loaded.scenario;
@@ -91,37 +94,17 @@ pub fn plan<const D: usize>(loaded: &Loaded, opts: &Options) -> Result<Plan<D>, 
         .unwrap_or(0.0);
     let v_char = setup.characteristic_speed_m_s.max((2.0 * g * height).sqrt());
     let timescales = sys.contact_timescales(v_char);
-    let (dt_s, dt_auto) = match s.simulation.timestep.value() {
-        None => {
-            let t = timescales.shortest().ok_or_else(|| {
-                loaded.error_at(
-                    "simulation.timestep",
-                    "nothing moves and no contact is closed, so there is no contact time to take the step from: give a timestep in s",
-                )
-            })?;
-            // and short enough that the fastest excitation moves a hundredth of the smallest
-            // radius per step (a fast body shrinks the step rather than tunnelling)
-            let travel = grainwave_dem::system::travel_step_s(sys.particles.min_radius(), v_char);
-            ((t / s.simulation.timestep_divisor).min(travel), true)
-        }
-        Some(dt) => {
-            if let Some(tc) = timescales.contact_time()
-                && dt > tc / 5.0
-            {
-                if !opts.force {
-                    return Err(RunError::Timestep {
-                        dt_s: dt,
-                        contact_s: tc,
-                        limit_s: tc / 5.0,
-                    });
-                }
-                warnings.push(format!(
-                    "WARNING: the time step {dt:e} s exceeds a fifth of the contact time {tc:e} s (--force): results are unreliable"
-                ));
-            }
-            (dt, false)
-        }
-    };
+    // a fast body shrinks the step rather than tunnelling (crate::step)
+    let step = crate::step::choose(&crate::step::StepRequest {
+        requested_s: s.simulation.timestep.value(),
+        divisor: s.simulation.timestep_divisor,
+        timescales,
+        travel_s: grainwave_dem::system::travel_step_s(sys.particles.min_radius(), v_char),
+        force: opts.force,
+    })
+    .map_err(|p| crate::step::run_error(loaded, p))?;
+    warnings.extend(step.warning);
+    let (dt_s, dt_auto) = (step.dt_s, step.auto);
     let duration_s = s.simulation.duration.value().ok_or_else(|| {
         loaded.error_at(
             "simulation.duration",
@@ -140,19 +123,15 @@ pub fn plan<const D: usize>(loaded: &Loaded, opts: &Options) -> Result<Plan<D>, 
             )
             .into());
     }
-    let steps_f = (duration_s / dt_s).ceil().max(1.0);
-    if !(steps_f <= 4e9) {
-        return Err(loaded
-            .error_at(
-                "simulation.duration",
-                format!(
-                    "{duration_s:.4e} s in steps of {dt_s:.4e} s is {steps_f:.3e} steps, more than the 4e9 a run \
+    let steps = crate::step::step_count(duration_s, dt_s, MAX_PACKING_STEPS).map_err(|steps_f| {
+        RunError::from(loaded.error_at(
+            "simulation.duration",
+            format!(
+                "{duration_s:.4e} s in steps of {dt_s:.4e} s is {steps_f:.3e} steps, more than the 4e9 a run \
                      may take: shorten simulation.duration or enlarge simulation.timestep"
-                ),
-            )
-            .into());
-    }
-    let steps = steps_f as u64;
+            ),
+        ))
+    })?;
     // the engine, its neighbour lists and contact histories, and the measures: an upper
     // estimate of 1 KiB a particle (`grainwave bench packing` measures 334–348 B a
     // frictionless sphere, docs/performance.md); frames and records are streamed to disk

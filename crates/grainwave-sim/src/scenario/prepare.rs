@@ -328,7 +328,8 @@ fn mixture_error(l: &Loaded, e: DemError) -> ScenarioError {
     }
 }
 
-/// Sets `sys.dt` from the contact time scales at `speed` (or `simulation.timestep`).
+/// Sets `sys.dt` by [`crate::step`]'s rule from the contact time scales at `speed` (or checks
+/// `simulation.timestep` against them); `key` names the step whose speed it is.
 fn set_timestep<const D: usize>(
     l: &Loaded,
     sys: &mut System<D>,
@@ -336,14 +337,28 @@ fn set_timestep<const D: usize>(
     key: &str,
 ) -> Result<(), ScenarioError> {
     let sim = &l.scenario.simulation;
-    if let Some(dt) = sim.timestep.value() {
-        sys.dt = dt;
-        return Ok(());
-    }
-    let t = sys.contact_timescales(speed).shortest().ok_or_else(|| {
-        l.error_at(key, "no contact time to take the step from (nothing moves, nothing touches): give simulation.timestep")
+    let step = crate::step::choose(&crate::step::StepRequest {
+        requested_s: sim.timestep.value(),
+        divisor: sim.timestep_divisor,
+        timescales: sys.contact_timescales(speed),
+        travel_s: grainwave_dem::system::travel_step_s(sys.particles.min_radius(), speed),
+        force: false,
+    })
+    .map_err(|p| match p {
+        crate::step::StepProblem::NothingToTime => l.error_at(key, crate::step::NOTHING_TO_TIME),
+        crate::step::StepProblem::TooLong {
+            dt_s,
+            contact_s,
+            limit_s,
+        } => l.error_at(
+            "simulation.timestep",
+            format!(
+                "{dt_s:e} s is more than a fifth of the contact time {contact_s:e} s of this step ({key}): \
+                 use timestep = \"auto\" or a step ≤ {limit_s:e} s"
+            ),
+        ),
     })?;
-    sys.dt = t / sim.timestep_divisor;
+    sys.dt = step.dt_s;
     Ok(())
 }
 
