@@ -67,6 +67,7 @@ pub mod linear;
 pub mod material;
 pub mod nesterenko;
 pub(crate) mod ode;
+pub mod power_law;
 pub mod restitution;
 pub(crate) mod roots;
 pub mod shock;
