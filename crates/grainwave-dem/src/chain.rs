@@ -1,7 +1,7 @@
 //! One-dimensional chains: beads on the x axis, optionally between walls, optionally
 //! precompressed by a static force, excited by a striker (bead 0's velocity) or a piston
 //! (the left wall driven into the chain).
-use crate::contact::{ContactLaws, NormalModel, PairCoeff, PairKind};
+use crate::contact::{ContactLaws, NormalModel, PairCoeff};
 use crate::{DemError, Integrator, Material, Species, System, SystemBuilder, Wall, WallMotion};
 
 /// Whether a chain end has a wall.
@@ -352,16 +352,13 @@ impl ChainSpec {
     }
 }
 
-/// Overlap at which a contact carries force `f` [N] (elastic part).
+/// Overlap at which a contact carries force `f` [N] (elastic part; the law's
+/// [`crate::contact::NormalLaw::overlap_at_force`]).
 pub fn overlap_for_force(c: &PairCoeff, f: f64) -> f64 {
     if f <= 0.0 {
         return 0.0;
     }
-    match c.kind {
-        PairKind::Linear => f / c.k,
-        PairKind::Power32 => (f / c.k).powf(2.0 / 3.0),
-        PairKind::LineLog => c.line.map_or(f64::NAN, |l| l.overlap(f)),
-    }
+    c.overlap_at_force(f)
 }
 
 /// Elastic force at overlap `delta` [m] (0 for a gap).
@@ -369,18 +366,10 @@ pub fn force_for_overlap(c: &PairCoeff, delta: f64) -> f64 {
     if delta <= 0.0 {
         return 0.0;
     }
-    match c.kind {
-        PairKind::Linear => c.k * delta,
-        PairKind::Power32 => c.k * delta.powf(1.5),
-        PairKind::LineLog => c.line.map_or(f64::NAN, |l| l.force(delta)),
-    }
+    c.force(delta)
 }
 
 /// Linearised stiffness dF/dδ at overlap `delta` [N/m].
 pub fn tangent_stiffness(c: &PairCoeff, delta: f64) -> f64 {
-    match c.kind {
-        PairKind::Linear => c.k,
-        PairKind::Power32 => 1.5 * c.k * delta.max(0.0).sqrt(),
-        PairKind::LineLog => c.line.map_or(f64::NAN, |l| l.stiffness(delta)),
-    }
+    c.tangent_stiffness(delta)
 }

@@ -9,8 +9,15 @@
 //! The inverse P(δ) is [`grainwave_theory::cylinder::LogLineContact`] (Newton, exact to
 //! ~1e-15); each pair's law is precomputed at every neighbour-list build and kept beside
 //! the pair list. Softer than the linearised k = πE*L/4 at low load; elastic only.
-use super::PairKind;
-use crate::{Material, Shape, Species};
+//!
+//! Registry name `"hertz-cylinder-log"` (spheres keep the Hertz law). The law's per-pair
+//! state is its [`LogLineContact`], which implements [`NormalLaw`] (the pair coefficient `k`
+//! is then ignored).
+use super::law::NormalLaw;
+use super::registry::{Entry, LawParams};
+use super::{NormalModel, PairKind};
+use crate::{DemError, Material, Shape, Species};
+use grainwave_theory::collision::Collision;
 pub use grainwave_theory::cylinder::LogLineContact;
 
 /// The law of two cylinders of radii `ri`, `rj` [m]; `None` unless both are cylinders.
@@ -74,3 +81,54 @@ pub fn collision_time_bound(c: &LogLineContact, m: f64, v: f64) -> Option<f64> {
     let k = c.stiffness(d);
     (k > 0.0 && k.is_finite()).then(|| std::f64::consts::PI * (m / k).sqrt())
 }
+
+/// The line law of one pair: its own [`LogLineContact`] (`k` unused).
+impl NormalLaw for LogLineContact {
+    fn name(&self) -> &'static str {
+        "hertz-cylinder-log"
+    }
+    fn force_energy(&self, _k: f64, delta: f64) -> (f64, f64) {
+        if delta > 0.0 { LogLineContact::force_energy(self, delta) } else { (0.0, 0.0) }
+    }
+    fn stiffness(&self, _k: f64, delta: f64) -> f64 {
+        LogLineContact::stiffness(self, delta)
+    }
+    fn overlap_at_force(&self, _k: f64, f: f64) -> f64 {
+        if f > 0.0 { self.overlap(f) } else { 0.0 }
+    }
+    fn dashpot_scale(&self, _delta: f64) -> f64 {
+        1.0
+    }
+    fn damping_alpha(&self, e: f64) -> Result<f64, DemError> {
+        if e < 1.0 {
+            return Err(DemError::invalid(
+                "contact.restitution",
+                format!("{e}: the logarithmic line law is elastic only; set restitution = 1"),
+            ));
+        }
+        Ok(0.0)
+    }
+    fn collision(&self, _k: f64, m: f64, v: f64) -> Option<Collision> {
+        LogLineContact::collision(self, m, v).ok()
+    }
+    fn collision_time_bound(&self, _k: f64, m: f64, v: f64) -> Option<f64> {
+        collision_time_bound(self, m, v)
+    }
+    fn tangential_coefficient(&self, k: f64, g: f64, e_star: f64, _r_star: f64) -> f64 {
+        // as the linearised law k = πE*L/4 (k_t constant)
+        4.0 * g / e_star * k
+    }
+}
+
+fn build(_: &LawParams) -> Result<NormalModel, DemError> {
+    Ok(NormalModel::HertzCylinderLog)
+}
+
+/// The registry entry.
+pub const ENTRY: Entry = Entry {
+    name: "hertz-cylinder-log",
+    description: "as \"hertz\", but cylinders touch with the logarithmic line law (elastic only)",
+    keys: &[],
+    build,
+    is: |m| matches!(m, NormalModel::HertzCylinderLog),
+};

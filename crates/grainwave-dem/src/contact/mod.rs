@@ -3,8 +3,10 @@
 //! The user picks a [`NormalModel`]; [`ContactLaws`] turns it, with the species table and the
 //! walls, into per-pair coefficients ([`PairCoeff`]) computed once per neighbour-list build.
 //! The force loops then evaluate a [`LawKernel`] on plain arrays. Each law lives in its own
-//! file; adding one means writing the file and adding a [`PairKind`] and a match arm in
-//! [`mixed`]. A law that needs more than one coefficient per pair (the logarithmic line law,
+//! file behind one trait, [`law::NormalLaw`] (force and energy, tangent stiffness, damping
+//! form and calibration, collision time and time-step bound, tangential coefficient, theory
+//! hooks), and is listed once in [`registry`] (name → law, valid names). Systems whose pairs
+//! use different laws (cylinder/sphere layers) dispatch per pair in [`mixed`]. A law that needs more than one coefficient per pair (the logarithmic line law,
 //! [`line_log`]) keeps each pair's law in [`PairCoeff::line`], stored beside the pair and
 //! wall lists, and is evaluated by [`LawKernel::elastic_in`].
 //!
@@ -14,10 +16,17 @@
 
 pub mod damping;
 pub mod hertz;
+pub mod law;
 pub mod line_log;
 pub mod linear;
 pub mod mixed;
+pub mod power_law;
+pub mod registry;
 pub mod tangential;
+
+pub use law::NormalLaw;
+pub use mixed::PairLaw;
+pub use power_law::PowerLaw;
 
 use crate::{DemError, Material, Shape, Species};
 use serde::{Deserialize, Serialize};
@@ -35,6 +44,21 @@ pub enum NormalModel {
     /// As [`NormalModel::Hertz`], but cylinders touch each other and walls with the
     /// logarithmic line law ([`line_log`]; softer at low load). Elastic only.
     HertzCylinderLog,
+    /// The power law F = kδⁿ ([`power_law`]) for every pair, with the pair stiffness k
+    /// between two identical particles; a particle against a rigid wall has 2ⁿk.
+    PowerLaw {
+        /// n, 1 ≤ n ≤ 4 (1 linear, 3/2 Hertz, 2 cone)
+        exponent: f64,
+        /// k [N/mⁿ]
+        stiffness_n_per_m_pow: f64,
+    },
+}
+
+impl NormalModel {
+    /// The law's registry name (`"linear"`, `"hertz"`, `"hertz-cylinder-log"`, `"power-law"`).
+    pub fn name(&self) -> &'static str {
+        registry::of(self).name
+    }
 }
 
 /// Where the linear law's stiffness comes from.
@@ -57,6 +81,8 @@ pub enum PairKind {
     Power32 = 1,
     /// the logarithmic line law of each pair ([`line_log`]); undamped
     LineLog = 2,
+    /// F = kδⁿ with the system's one exponent ([`power_law`]); dashpot ∝ δ^{(n−1)/2}
+    PowerLaw = 3,
 }
 
 /// Coefficients of one contact, fixed while the pair is in the neighbour list.
@@ -68,8 +94,11 @@ pub struct PairCoeff {
     pub k: f64,
     /// damping coefficient multiplying `scale(δ)·δ̇` [N·s/m or N·s/m^{5/4}]
     pub damp: f64,
-    /// tangential stiffness coefficient: k_t = kt·√δ (power 3/2) or kt (linear, line) [N/m^{3/2} or N/m]
+    /// tangential stiffness coefficient: k_t = kt·√δ (power 3/2), kt·δ^{n−1} (power law) or kt
+    /// (linear, line) [N/m^{3/2} or N/m]
     pub kt: f64,
+    /// n of F = kδⁿ: 1 (linear), 3/2 (Hertz), the power law's n; NaN for the line law
+    pub exponent: f64,
     /// the pair's logarithmic line law ([`PairKind::LineLog`]; `k` is then the linearised
     /// πE*L/4, for reference only)
     pub line: Option<line_log::LogLineContact>,
@@ -88,6 +117,20 @@ pub trait LawKernel: Sync {
     fn damping_scale(&self, kind: u8, delta: f64) -> f64;
     /// dF/dδ at overlap δ > 0 [N/m].
     fn tangent_stiffness(&self, kind: u8, k: f64, delta: f64) -> f64;
+    /// The contact measure a(δ) of the tangential stiffness (k_t = kt·a where
+    /// [`LawKernel::tangential_scales`], else kt): δ by default (only its sign matters), √δ for
+    /// Hertz (the contact radius), δ^{n−1} for the power law.
+    #[inline(always)]
+    fn tangential_measure(&self, kind: u8, delta: f64) -> f64 {
+        let _ = kind;
+        delta
+    }
+    /// True when k_t grows with a(δ) (the stored tangential force then shrinks with it).
+    #[inline(always)]
+    fn tangential_scales(&self, kind: u8) -> bool {
+        let _ = kind;
+        false
+    }
     /// [`LawKernel::elastic`] of contact `q` of a list whose per-pair line laws are `line`
     /// (empty unless some pair is [`PairKind::LineLog`]).
     #[inline(always)]
@@ -126,6 +169,7 @@ pub struct ContactLaws {
     species: Vec<Species>,
     walls: Vec<Option<Material>>,
     uniform: Option<PairKind>,
+    power: Option<PowerLaw>,
     tangential: tangential::TangentialModel,
     rolling: Option<tangential::Rolling>,
 }
@@ -167,6 +211,17 @@ impl ContactLaws {
                 format!("{k} N/m; it must be a finite number > 0, or \"material\""),
             ));
         }
+        let power = match model {
+            NormalModel::PowerLaw {
+                exponent,
+                stiffness_n_per_m_pow: k,
+            } => {
+                let law = PowerLaw::new(exponent)?;
+                law.check_stiffness(k)?;
+                Some(law)
+            }
+            _ => None,
+        };
         if model == NormalModel::HertzCylinderLog
             && let Some(s) = species.iter().find(|s| matches!(s.shape, Shape::Cylinder { .. }))
         {
@@ -208,10 +263,11 @@ impl ContactLaws {
         let mut laws = ContactLaws {
             model,
             restitution,
-            damping: damping::DampingCoefficients::for_restitution(restitution)?,
+            damping: damping::DampingCoefficients::for_model(&model, restitution)?,
             species: species.to_vec(),
             walls: walls.to_vec(),
             uniform: None,
+            power,
             tangential: tangential::TangentialModel::None,
             rolling: None,
         };
@@ -287,6 +343,23 @@ impl ContactLaws {
         same.then_some(e)
     }
 
+    /// The power law of the system, if its model is [`NormalModel::PowerLaw`].
+    pub fn power_law(&self) -> Option<PowerLaw> {
+        self.power
+    }
+
+    /// True when every pair and wall contact uses one law (the force loops then need no
+    /// per-pair dispatch).
+    pub fn is_uniform(&self) -> bool {
+        self.uniform.is_some()
+    }
+
+    /// The law of a contact of `kind` whose line law (if any) is `line`; `None` for a line
+    /// contact without its law.
+    pub(crate) fn law_of(&self, kind: u8, line: Option<&line_log::LogLineContact>) -> Option<PairLaw> {
+        PairLaw::of_kind(kind, self.power.map_or(f64::NAN, |p| p.n), line)
+    }
+
     /// The kind every pair shares, if all do (the force loop then skips the per-pair dispatch).
     /// Never [`PairKind::LineLog`]: its per-pair laws are always dispatched per pair.
     pub fn uniform_kind(&self) -> Option<PairKind> {
@@ -310,6 +383,7 @@ impl ContactLaws {
     fn kind_of(&self, a: &Shape, b: Option<&Shape>) -> PairKind {
         match self.model {
             NormalModel::Linear(_) => PairKind::Linear,
+            NormalModel::PowerLaw { .. } => PairKind::PowerLaw,
             NormalModel::Hertz => match (a, b) {
                 (Shape::Cylinder { .. }, Some(Shape::Cylinder { .. })) | (Shape::Cylinder { .. }, None) => {
                     PairKind::Linear
@@ -367,6 +441,13 @@ impl ContactLaws {
                     }
                 }
             }
+            PairKind::PowerLaw => match self.model {
+                NormalModel::PowerLaw {
+                    stiffness_n_per_m_pow: k,
+                    ..
+                } => k,
+                _ => unreachable!("power-law pairs need the power-law model"),
+            },
         };
         let kt = self.tangential_coefficient(kind, k, &a.material, Some(&b.material), ri * rj / (ri + rj));
         PairCoeff {
@@ -374,6 +455,7 @@ impl ContactLaws {
             k,
             damp: self.damping.coefficient(kind, m_eff, k),
             kt,
+            exponent: self.exponent_of(kind),
             line: (kind == PairKind::LineLog)
                 .then(|| line_log::pair_law(a, ri, b, rj))
                 .flatten(),
@@ -393,16 +475,20 @@ impl ContactLaws {
             return 0.0;
         }
         let g = tangential::effective_shear_modulus(a, b);
-        match kind {
-            PairKind::Power32 => 8.0 * g * r_star.sqrt(),
-            PairKind::Linear | PairKind::LineLog => {
-                let e = match b {
-                    Some(b) => a.effective_modulus(b),
-                    None => a.plane_strain_modulus(),
-                };
-                4.0 * g / e * k
-            }
-        }
+        let e = match b {
+            Some(b) => a.effective_modulus(b),
+            None => a.plane_strain_modulus(),
+        };
+        // the line law's k_t is the linearised law's (k = πE*L/4)
+        let kind = if kind == PairKind::LineLog { PairKind::Linear } else { kind };
+        self.law_of(kind as u8, None)
+            .map_or(0.0, |l| l.tangential_coefficient(k, g, e, r_star))
+    }
+
+    fn exponent_of(&self, kind: PairKind) -> f64 {
+        self.law_of(kind as u8, None)
+            .and_then(|l| l.exponent())
+            .unwrap_or(f64::NAN)
     }
 
     /// Coefficients for particle (species, radius [m], mass [kg]) against wall `w`.
@@ -420,6 +506,16 @@ impl ContactLaws {
             },
             PairKind::LineLog => linear::line_contact_stiffness(e_star, line_length(&a.shape, &a.shape)),
             PairKind::Power32 => hertz::stiffness(e_star, ri),
+            PairKind::PowerLaw => match (self.model, self.power) {
+                (
+                    NormalModel::PowerLaw {
+                        stiffness_n_per_m_pow: k,
+                        ..
+                    },
+                    Some(p),
+                ) => p.wall_stiffness(k),
+                _ => unreachable!("power-law pairs need the power-law model"),
+            },
         };
         let kt = self.tangential_coefficient(kind, k, &a.material, self.walls[w].as_ref(), ri);
         PairCoeff {
@@ -427,6 +523,7 @@ impl ContactLaws {
             k,
             damp: self.damping.coefficient(kind, mi, k),
             kt,
+            exponent: self.exponent_of(kind),
             line: (kind == PairKind::LineLog)
                 .then(|| line_log::wall_law(a, ri))
                 .flatten(),
@@ -440,5 +537,48 @@ fn line_length(a: &Shape, b: &Shape) -> f64 {
         (Shape::Cylinder { length_m: la }, Shape::Cylinder { length_m: lb }) => la.min(*lb),
         (Shape::Cylinder { length_m }, _) | (_, Shape::Cylinder { length_m }) => *length_m,
         _ => 0.0,
+    }
+}
+
+impl PairCoeff {
+    /// The contact's law (`None` for a line contact without its law).
+    pub fn law(&self) -> Option<PairLaw> {
+        PairLaw::of_kind(self.kind as u8, self.exponent, self.line.as_ref())
+    }
+
+    /// Elastic force at overlap δ [m] (0 for δ ≤ 0; NaN without a law).
+    pub fn force(&self, delta: f64) -> f64 {
+        self.law().map_or(f64::NAN, |l| l.force_energy(self.k, delta).0)
+    }
+
+    /// Overlap [m] carrying the elastic force `f` [N] (0 for f ≤ 0).
+    pub fn overlap_at_force(&self, f: f64) -> f64 {
+        self.law().map_or(f64::NAN, |l| l.overlap_at_force(self.k, f))
+    }
+
+    /// dF/dδ at overlap δ [N/m].
+    pub fn tangent_stiffness(&self, delta: f64) -> f64 {
+        self.law().map_or(f64::NAN, |l| l.stiffness(self.k, delta))
+    }
+
+    /// Elastic binary collision at approach speed `v` [m/s], reduced mass `m` [kg].
+    pub fn collision(&self, m: f64, v: f64) -> Option<grainwave_theory::collision::Collision> {
+        self.law()?.collision(self.k, m, v)
+    }
+
+    /// A cheap lower bound of the collision time [s] ([`NormalLaw::collision_time_bound`]).
+    pub fn collision_time_bound(&self, m: f64, v: f64) -> Option<f64> {
+        self.law()?.collision_time_bound(self.k, m, v)
+    }
+
+    /// Long-wave solitary-wave speed [m/s] of an uncompressed chain of identical beads with
+    /// this contact, from the peak bead velocity (`None` where the law has no closed form).
+    pub fn solitary_speed_from_velocity(&self, spacing: f64, mass: f64, v_m: f64) -> Option<f64> {
+        self.law()?.solitary_speed_from_velocity(self.k, spacing, mass, v_m)
+    }
+
+    /// As [`PairCoeff::solitary_speed_from_velocity`], from the peak contact force [N].
+    pub fn solitary_speed_from_force(&self, spacing: f64, mass: f64, f_m: f64) -> Option<f64> {
+        self.law()?.solitary_speed_from_force(self.k, spacing, mass, f_m)
     }
 }

@@ -15,7 +15,7 @@
 //! at the step's end instead (−G_{n+1}·v_rel,n+½ Δt) is a right-point rule, first order in Δt.
 use super::{ContactRecord, ForceTotals};
 use crate::contact::tangential::Rolling;
-use crate::contact::{LawKernel, PairKind};
+use crate::contact::LawKernel;
 use crate::neighbor::{PairList, WallList};
 use crate::particles::Rotation;
 use crate::simbox::min_image;
@@ -115,7 +115,8 @@ fn omega_of(r: &Rotation, i: usize) -> [f64; 3] {
 /// tangential energy now, elastic tangential energy at the last step).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn tangential<const D: usize>(
+fn tangential<const D: usize, L: LawKernel>(
+    law: &L,
     hist_ft: &mut [f64; D],
     hist_a: &mut f64,
     n: &[f64; D],
@@ -130,8 +131,9 @@ fn tangential<const D: usize>(
     // damp_n: the normal dashpot's coefficient at this overlap (its δ-scale included) [N·s/m]
     let vn: f64 = (0..D).map(|c| v_rel[c] * n[c]).sum();
     let vt: [f64; D] = std::array::from_fn(|c| v_rel[c] - vn * n[c]);
-    let power32 = kind == PairKind::Power32 as u8;
-    let stiffness = |a: f64| if power32 { kt_coef * a } else { kt_coef };
+    // k_t = kt·a(δ) where the law scales it (Hertz: a = √δ, the contact radius), else kt
+    let scales = law.tangential_scales(kind);
+    let stiffness = |a: f64| if scales { kt_coef * a } else { kt_coef };
     let mut ft = *hist_ft;
     let old2: f64 = ft.iter().map(|x| x * x).sum();
     let kt_old = stiffness(*hist_a);
@@ -147,9 +149,9 @@ fn tangential<const D: usize>(
         ft.iter_mut().for_each(|x| *x *= s);
     }
     // stiffness, and rescaling with a shrinking contact radius (Hertz contacts)
-    let a = if power32 { delta.sqrt() } else { delta };
+    let a = law.tangential_measure(kind, delta);
     let kt = stiffness(a);
-    if power32 && a < *hist_a && *hist_a > 0.0 {
+    if scales && a < *hist_a && *hist_a > 0.0 {
         let f = a / *hist_a;
         ft.iter_mut().for_each(|x| *x *= f);
     }
@@ -193,8 +195,8 @@ fn step_dissipation<const D: usize>(
 
 /// Elastic energy of a stored tangential force [J] (released when the contact opens).
 #[inline(always)]
-fn stored_energy<const D: usize>(ft: &[f64; D], a: f64, kind: u8, kt_coef: f64) -> f64 {
-    let kt = if kind == PairKind::Power32 as u8 {
+fn stored_energy<const D: usize, L: LawKernel>(law: &L, ft: &[f64; D], a: f64, kind: u8, kt_coef: f64) -> f64 {
+    let kt = if law.tangential_scales(kind) {
         kt_coef * a
     } else {
         kt_coef
@@ -268,7 +270,7 @@ pub fn pair_forces_frictional<const D: usize, L: LawKernel, const DAMP: bool, co
                     // the first half of the trapezoid's work
                     let kind = if L::MIXED { list.kind[q] } else { L::KIND };
                     let kt = list.kt.get(q).copied().unwrap_or(0.0);
-                    let u_old = stored_energy(&hist.ft[q], hist.a[q], kind, kt);
+                    let u_old = stored_energy(law, &hist.ft[q], hist.a[q], kind, kt);
                     let r = r2.sqrt();
                     let nn: [f64; D] = std::array::from_fn(|c| d[c] / r);
                     let (wi, wj) = (omega_of(rot, i), omega_of(rot, j));
@@ -311,6 +313,7 @@ pub fn pair_forces_frictional<const D: usize, L: LawKernel, const DAMP: bool, co
             let damp_t = damp * law.damping_scale(kind, delta);
             let g_old = hist.g[q];
             let (ftan, ut, ut_old) = tangential(
+                law,
                 &mut hist.ft[q],
                 &mut hist.a[q],
                 &nn,
@@ -414,7 +417,7 @@ pub fn wall_forces_frictional<const D: usize, L: LawKernel, const DAMP: bool, co
             if delta <= 0.0 {
                 if h.a[q] > 0.0 {
                     let kt = list.kt.get(q).copied().unwrap_or(0.0);
-                    let u_old = stored_energy(&h.ft[q], h.a[q], list.kind[q], kt);
+                    let u_old = stored_energy(law, &h.ft[q], h.a[q], list.kind[q], kt);
                     let wi = omega_of(rot, i);
                     let wxn = omega_cross(std::array::from_fn(|k| radius[i] * wi[k]), &nn);
                     let v_rel: [f64; D] = std::array::from_fn(|c| vel[c][i] - vw[c] - wxn[c]);
@@ -444,6 +447,7 @@ pub fn wall_forces_frictional<const D: usize, L: LawKernel, const DAMP: bool, co
             }
             let g_old = h.g[q];
             let (ftan, ut, ut_old) = tangential(
+                law,
                 &mut h.ft[q],
                 &mut h.a[q],
                 &nn,

@@ -23,7 +23,7 @@ use super::cell::Cell;
 use super::contacts::contacts;
 use super::fire::{FireOptions, FireReport, minimize};
 use super::stats::stress;
-use crate::contact::PairKind;
+use crate::contact::{NormalLaw, PairKind};
 use crate::{DemError, Servo, System, WallMotion};
 
 /// What to compress to.
@@ -99,11 +99,16 @@ pub struct CompressReport {
     pub fire_steps: u64,
 }
 
-/// The exponent β of F ∝ δ^β that dominates the contacts (1 linear or line, 3/2 Hertz).
+/// The exponent β of F ∝ δ^β that dominates the contacts (1 linear or line, 3/2 Hertz, n
+/// for the power law).
 pub fn force_exponent<const D: usize>(sys: &System<D>) -> f64 {
-    match sys.laws().uniform_kind() {
-        Some(PairKind::Linear | PairKind::LineLog) => 1.0,
-        Some(PairKind::Power32) => 1.5,
+    let laws = sys.laws();
+    match laws.uniform_kind() {
+        // the logarithmic line law is linear up to its logarithm
+        Some(k) => laws
+            .law_of(k as u8, None)
+            .and_then(|l| l.exponent())
+            .unwrap_or(1.0),
         None => {
             // the logarithmic line law is linear up to its logarithm
             let kinds = &sys.neighbors().pairs.kind;

@@ -5,7 +5,7 @@
 //! describe a state at rest) and, with friction, the stored tangential force of the pair.
 //! Wall contacts carry their normal force only.
 use crate::System;
-use crate::contact::PairKind;
+use crate::contact::{ContactLaws, NormalLaw, PairKind};
 use crate::contact::line_log::LogLineContact;
 use crate::simbox::min_image;
 
@@ -42,19 +42,15 @@ impl<const D: usize> Contact<D> {
     }
 }
 
-/// Elastic normal force of a law kind (or of a contact's own logarithmic line law) at
+/// Elastic normal force of a contact of `kind` (or of its own logarithmic line law) at
 /// overlap δ [N].
 #[inline]
-pub fn elastic_force(kind: u8, k: f64, line: Option<&LogLineContact>, delta: f64) -> f64 {
+fn elastic_force(laws: &ContactLaws, kind: u8, k: f64, line: Option<&LogLineContact>, delta: f64) -> f64 {
     if delta <= 0.0 {
-        0.0
-    } else if let Some(c) = line {
-        c.force(delta)
-    } else if kind == PairKind::Power32 as u8 {
-        k * delta * delta.sqrt()
-    } else {
-        k * delta
+        return 0.0;
     }
+    laws.law_of(kind, line)
+        .map_or(f64::NAN, |l| l.force_energy(k, delta).0)
 }
 
 /// Every closed contact (δ > 0) of the system, pairs first, then walls.
@@ -66,7 +62,8 @@ pub fn contacts<const D: usize>(sys: &System<D>) -> Vec<Contact<D>> {
         sys.simbox.periodic_lengths(),
         sys.simbox.inverse_periodic_lengths(),
     );
-    let uniform = sys.laws().uniform_kind().map(|k| k as u8);
+    let laws = sys.laws();
+    let uniform = laws.uniform_kind().map(|k| k as u8);
     let hist = sys.tangential_history();
     let mut out = Vec::new();
     let n = p.len().min(list.start.len().saturating_sub(1));
@@ -90,6 +87,7 @@ pub fn contacts<const D: usize>(sys: &System<D>) -> Vec<Contact<D>> {
                 branch: d,
                 overlap_m: delta,
                 normal_force_n: elastic_force(
+                    laws,
                     kind,
                     list.stiffness(q, i, j, &p.radius),
                     list.line.get(q).and_then(|c| c.as_ref()),
@@ -121,7 +119,7 @@ pub fn contacts<const D: usize>(sys: &System<D>) -> Vec<Contact<D>> {
                 normal,
                 branch: std::array::from_fn(|c| normal[c] * dist.max(0.0)),
                 overlap_m: delta,
-                normal_force_n: elastic_force(kind, k, wl.line.get(q).and_then(|c| c.as_ref()), delta),
+                normal_force_n: elastic_force(laws, kind, k, wl.line.get(q).and_then(|c| c.as_ref()), delta),
                 tangential_force_n: [0.0; D],
             });
         }

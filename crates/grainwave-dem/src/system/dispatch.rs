@@ -42,6 +42,7 @@ impl<const D: usize> System<D> {
                 t.iter_mut().for_each(|x| *x = 0.0);
             }
         }
+        let power = self.laws.power_law();
         match (
             self.laws.uniform_kind(),
             self.laws.is_damped(),
@@ -53,6 +54,12 @@ impl<const D: usize> System<D> {
             (Some(PairKind::Power32), d, r) if simd_chain => self.chain_1d_with(&HertzKernel, d, r),
             (Some(PairKind::Linear), d, r) => self.forces_with(&LinearKernel, d, r, frictional),
             (Some(PairKind::Power32), d, r) => self.forces_with(&HertzKernel, d, r, frictional),
+            // the power law has no SIMD kernel (its exponent is a runtime value): the scalar
+            // loops, monomorphised for it
+            (Some(PairKind::PowerLaw), d, r) => match power {
+                Some(law) => self.forces_with(&law, d, r, frictional),
+                None => unreachable!("a power-law pair needs the power-law model"),
+            },
             // the logarithmic line law is never uniform: per pair, below
             (None | Some(PairKind::LineLog), d, r) => self.forces_with(&MixedKernel, d, r, frictional),
         }

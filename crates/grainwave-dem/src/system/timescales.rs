@@ -2,8 +2,8 @@
 //! collision time at a characteristic speed over the open contacts, and the shortest period
 //! 2π√(m*/k) of the closed ones (linearised at their overlap).
 use super::System;
-use crate::contact::PairKind;
 use crate::contact::line_log::LogLineContact;
+use crate::contact::{ContactLaws, NormalLaw};
 use crate::simbox::min_image;
 
 /// The shortest time scales [s] (`None` where no contact of that kind exists).
@@ -33,29 +33,16 @@ impl ContactTimescales {
     }
 }
 
-fn collision(kind: u8, k: f64, line: Option<&LogLineContact>, m: f64, v: f64) -> Option<f64> {
+fn collision(laws: &ContactLaws, kind: u8, k: f64, line: Option<&LogLineContact>, m: f64, v: f64) -> Option<f64> {
     if !(v > 0.0) {
         return None;
     }
-    if let Some(c) = line {
-        return crate::contact::line_log::collision_time_bound(c, m, v);
-    }
-    let c = if kind == PairKind::Power32 as u8 {
-        grainwave_theory::hertz::collision(k, m, v)
-    } else {
-        grainwave_theory::linear::collision(k, m, v)
-    };
-    c.ok().map(|c| c.contact_time_s)
+    laws.law_of(kind, line)?.collision_time_bound(k, m, v)
 }
 
-fn tangent(kind: u8, k: f64, line: Option<&LogLineContact>, delta: f64) -> f64 {
-    if let Some(c) = line {
-        c.stiffness(delta)
-    } else if kind == PairKind::Power32 as u8 {
-        1.5 * k * delta.sqrt()
-    } else {
-        k
-    }
+fn tangent(laws: &ContactLaws, kind: u8, k: f64, line: Option<&LogLineContact>, delta: f64) -> f64 {
+    laws.law_of(kind, line)
+        .map_or(f64::NAN, |l| l.stiffness(k, delta))
 }
 
 impl<const D: usize> System<D> {
@@ -69,11 +56,12 @@ impl<const D: usize> System<D> {
             self.simbox.inverse_periodic_lengths(),
         );
         let uniform = self.laws.uniform_kind().map(|k| k as u8);
+        let laws = &self.laws;
         let (mut coll, mut per) = (f64::INFINITY, f64::INFINITY);
         let mut see = |kind: u8, k: f64, line: Option<&LogLineContact>, m: f64, delta: f64| {
             if delta > 0.0 {
-                per = per.min(2.0 * std::f64::consts::PI * (m / tangent(kind, k, line, delta)).sqrt());
-            } else if let Some(t) = collision(kind, k, line, m, speed) {
+                per = per.min(2.0 * std::f64::consts::PI * (m / tangent(laws, kind, k, line, delta)).sqrt());
+            } else if let Some(t) = collision(laws, kind, k, line, m, speed) {
                 coll = coll.min(t);
             }
         };
@@ -110,7 +98,9 @@ impl<const D: usize> System<D> {
         for w in 0..self.walls.len() {
             for i in 0..p.len() {
                 let c = self.laws.wall(w, p.species[i], p.radius[i], p.mass[i]);
-                see(c.kind as u8, c.k, c.line.as_ref(), p.mass[i], -1.0);
+                if let Some(t) = c.collision_time_bound(p.mass[i], speed).filter(|_| speed > 0.0) {
+                    coll = coll.min(t);
+                }
             }
         }
         ContactTimescales {
