@@ -509,7 +509,7 @@ fn mixed_laws_take_the_generic_loop_with_or_without_recording() {
         b.build().unwrap()
     };
     let (mut recorded, mut plain) = (build(true), build(false));
-    assert_eq!(plain.laws().uniform_kind(), None);
+    assert!(!plain.laws().is_uniform());
     let e0 = plain.total_energy();
     run(&mut recorded, 2000);
     run(&mut plain, 2000);

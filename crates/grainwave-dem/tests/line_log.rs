@@ -6,7 +6,7 @@ mod common;
 use common::*;
 use grainwave_dem::chain::ChainSpec;
 use grainwave_dem::contact::line_log::LogLineContact;
-use grainwave_dem::contact::{ContactLaws, NormalModel, PairKind};
+use grainwave_dem::contact::{ContactLaws, NormalModel, PairLaw};
 use grainwave_dem::measure::EnergyMonitor;
 use grainwave_dem::{Integrator, Material, Shape, SimBox, Species, SystemBuilder, Wall, WallMotion};
 
@@ -48,7 +48,7 @@ fn disk_collision_is_the_quadrature_of_the_logarithmic_law() {
     for v0 in [0.01, 0.1, 1.0] {
         let spec = disk_pair(NormalModel::HertzCylinderLog, v0);
         let (_, layout) = spec.build(1e-9, Integrator::VelocityVerlet).unwrap();
-        assert_eq!(layout.pair_coeff[0].kind, PairKind::LineLog);
+        assert!(matches!(layout.pair_coeff[0].law(), Some(PairLaw::Line(_))));
         let m_star = layout.masses[0] / 2.0;
         // the law's energy integral (grainwave-theory; checked there against a direct RK4
         // integration)
@@ -173,7 +173,7 @@ fn each_pair_gets_its_own_law_and_bad_combinations_are_refused() {
     ];
     let laws = ContactLaws::new(NormalModel::HertzCylinderLog, 1.0, &species, &[None]).unwrap();
     let dd = laws.pair(0, R, 1e-4, 0, 2.0 * R, 4e-4);
-    assert_eq!(dd.kind, PairKind::LineLog);
+    assert!(matches!(dd.law(), Some(PairLaw::Line(_))));
     let own = LogLineContact::new(
         R,
         m.young_modulus_pa,
@@ -185,18 +185,18 @@ fn each_pair_gets_its_own_law_and_bad_combinations_are_refused() {
     )
     .unwrap();
     assert_eq!(dd.line, Some(own));
-    assert_eq!(laws.pair(1, R, 1e-4, 1, R, 1e-4).kind, PairKind::Power32);
-    assert_eq!(laws.pair(0, R, 1e-4, 1, R, 1e-4).kind, PairKind::Power32);
+    assert_eq!(laws.pair(1, R, 1e-4, 1, R, 1e-4).law(), Some(PairLaw::Hertz));
+    assert_eq!(laws.pair(0, R, 1e-4, 1, R, 1e-4).law(), Some(PairLaw::Hertz));
     let w = laws.wall(0, 0, R, 1e-4);
-    assert_eq!(w.kind, PairKind::LineLog);
+    assert!(matches!(w.law(), Some(PairLaw::Line(_))));
     assert_eq!(
         w.line,
         LogLineContact::cylinder_wall(R, m.young_modulus_pa, m.poisson_ratio, L).ok()
     );
-    assert_eq!(laws.uniform_kind(), None);
+    assert!(!laws.is_uniform());
     // the linearised model keeps the thesis's law
     let lin = ContactLaws::new(NormalModel::Hertz, 1.0, &species, &[None]).unwrap();
-    assert_eq!(lin.pair(0, R, 1e-4, 0, R, 1e-4).kind, PairKind::Linear);
+    assert_eq!(lin.pair(0, R, 1e-4, 0, R, 1e-4).law(), Some(PairLaw::Linear));
     // elastic only; rigid walls only
     let e = ContactLaws::new(NormalModel::HertzCylinderLog, 0.8, &species, &[None]).unwrap_err();
     assert!(e.to_string().contains("contact.restitution"), "{e}");

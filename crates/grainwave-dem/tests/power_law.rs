@@ -5,7 +5,7 @@
 //! prefactor (grainwave_theory::power_law).
 mod common;
 use common::*;
-use grainwave_dem::chain::{ChainSpec, EndWall, Excitation};
+use grainwave_dem::chain::{ChainSpec, EndWall};
 use grainwave_dem::contact::{LinearStiffness, NormalLaw, NormalModel, registry};
 use grainwave_dem::{Integrator, SimBox, Species, System, SystemBuilder};
 use grainwave_theory::power_law as pl;
@@ -24,6 +24,7 @@ fn compare_chains(a: &ChainSpec, b: &ChainSpec, dt: f64, steps: usize) -> f64 {
     let (mut sb, _) = b.system(dt, Integrator::VelocityVerlet).unwrap();
     let mut worst = 0.0f64;
     let (mut fa_max, mut fb_max) = (0.0f64, 0.0f64);
+    let (mut wall_max, mut wall_diff) = (0.0f64, 0.0f64);
     for _ in 0..steps {
         sa.step().unwrap();
         sb.step().unwrap();
@@ -40,12 +41,16 @@ fn compare_chains(a: &ChainSpec, b: &ChainSpec, dt: f64, steps: usize) -> f64 {
             for (fa, fb) in wa.iter().zip(wb) {
                 fa_max = fa_max.max(*fa);
                 fb_max = fb_max.max(*fb);
+                wall_max = wall_max.max(*fa);
+                wall_diff = wall_diff.max((fa - fb).abs());
             }
         }
         fa_max = ra.pair_force.iter().fold(fa_max, |m, f| m.max(*f));
         fb_max = rb.pair_force.iter().fold(fb_max, |m, f| m.max(*f));
     }
     assert!(fa_max > 0.0, "the pulse reached the contacts");
+    assert!(wall_max > 0.0, "the pulse reached the wall");
+    worst = worst.max(wall_diff / wall_max);
     worst.max((fa_max - fb_max).abs() / fa_max)
 }
 
@@ -68,9 +73,14 @@ fn three_halves_reproduces_hertz_in_a_chain_with_a_wall() {
         let (_, pl_layout) = pw.build(1e-7, Integrator::VelocityVerlet).unwrap();
         assert_eq!(pl_layout.pair_coeff[1].k, k);
         let m = layout.masses[1];
-        let tc = layout.pair_coeff[1].collision(m / 2.0, 0.5).unwrap().contact_time_s;
-        // striker to the wall and back
-        let d = compare_chains(&hertz, &pw, tc / 100.0, 6000);
+        let tc = layout.pair_coeff[1]
+            .collision(m / 2.0, 0.5)
+            .unwrap()
+            .contact_time_s;
+        // the pulse to the wall (≈ 950 steps) and its reflection; later the beads rattle and
+        // the run amplifies round-off exponentially (×10 per ~250 steps: 2e-12 at 2000 steps,
+        // 9e-7 at 4000), as any two codes with different rounding do
+        let d = compare_chains(&hertz, &pw, tc / 100.0, 1500);
         println!("e = {e}: largest relative difference {d:.2e}");
         assert!(d <= 1e-12, "e = {e}: {d:e}");
     }
@@ -116,12 +126,18 @@ fn packing(model: NormalModel, e: f64) -> System<3> {
     });
     let mut seed = 12345u64;
     let mut rnd = || {
-        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
     };
     for i in 0..27 {
         let (x, y, z) = ((i % 3) as f64, ((i / 3) % 3) as f64, (i / 9) as f64);
-        let p = [(x + 0.5) * l + 1e-5 * rnd(), (y + 0.5) * l + 1e-5 * rnd(), (z + 0.5) * l + 1e-5 * rnd()];
+        let p = [
+            (x + 0.5) * l + 1e-5 * rnd(),
+            (y + 0.5) * l + 1e-5 * rnd(),
+            (z + 0.5) * l + 1e-5 * rnd(),
+        ];
         b.add_particle(p, [0.05 * rnd(), 0.05 * rnd(), 0.05 * rnd()], r, s, None);
     }
     b.simbox(SimBox::new([0.0; 3], [3.0 * l; 3], [true; 3]).unwrap())
@@ -172,17 +188,30 @@ fn cone_collision_has_the_theory_time_and_restitution() {
     let c = layout.pair_coeff[0].collision(m / 2.0, v0).unwrap();
     assert_eq!(c, th, "the law's collision is the theory's");
     let dt = th.contact_time_s / 4000.0;
-    let run = run_chain(&spec, dt, 1e-5 / v0 + 1.2 * th.contact_time_s, Integrator::VelocityVerlet);
+    let run = run_chain(
+        &spec,
+        dt,
+        1e-5 / v0 + 1.2 * th.contact_time_s,
+        Integrator::VelocityVerlet,
+    );
     let ev = run.events.events[0];
     let dur = ev.duration_s().unwrap();
     let rel_t = (dur / th.contact_time_s - 1.0).abs();
     let rel_f = (ev.max_force_n / th.max_force_n - 1.0).abs();
-    println!("t_c {dur:e} vs {:e} (rel {rel_t:.1e}); F_max rel {rel_f:.1e}", th.contact_time_s);
+    println!(
+        "t_c {dur:e} vs {:e} (rel {rel_t:.1e}); F_max rel {rel_f:.1e}",
+        th.contact_time_s
+    );
     assert!(rel_t < 1e-4, "{rel_t:e}");
     assert!(rel_f < 1e-4, "{rel_f:e}");
     for e in [0.8, 0.5] {
         let spec = binary(2.0, k, v0, e);
-        let run = run_chain(&spec, dt, 1e-5 / v0 + 1.5 * th.contact_time_s, Integrator::VelocityVerlet);
+        let run = run_chain(
+            &spec,
+            dt,
+            1e-5 / v0 + 1.5 * th.contact_time_s,
+            Integrator::VelocityVerlet,
+        );
         let v = &run.sys.particles.vel[0];
         let got = (v[1] - v[0]) / v0;
         println!("restitution {e}: {got:.6}");
@@ -270,14 +299,23 @@ fn cone_chain_solitary_speed_scales_as_the_cube_root_with_nesterenko_prefactor()
         mean_f * pl::force_constant(n).unwrap()
     );
     for (rv, rf) in ratio_v.iter().zip(&ratio_f) {
-        assert!((rv / mean_v - 1.0).abs() < 2e-3 && (rf / mean_f - 1.0).abs() < 2e-3, "{rv} {rf}");
+        assert!(
+            (rv / mean_v - 1.0).abs() < 2e-3 && (rf / mean_f - 1.0).abs() < 2e-3,
+            "{rv} {rf}"
+        );
     }
-    assert!((mean_v - 1.0).abs() < 0.03 && (mean_f - 1.0).abs() < 0.05, "{mean_v} {mean_f}");
+    assert!(
+        (mean_v - 1.0).abs() < 0.03 && (mean_f - 1.0).abs() < 0.05,
+        "{mean_v} {mean_f}"
+    );
 }
 
 #[test]
 fn registry_maps_names_to_laws_and_refuses_bad_values() {
-    assert_eq!(registry::names(), ["linear", "hertz", "hertz-cylinder-log", "power-law"]);
+    assert_eq!(
+        registry::names(),
+        ["linear", "hertz", "hertz-cylinder-log", "power-law"]
+    );
     let p = registry::LawParams {
         stiffness: Some(1e6),
         exponent: Some(2.0),
@@ -292,22 +330,44 @@ fn registry_maps_names_to_laws_and_refuses_bad_values() {
     );
     let e = registry::build("cone", &p).unwrap_err().to_string();
     assert!(e.contains("contact.model") && e.contains("\"power-law\""), "{e}");
-    let e = registry::build("power-law", &registry::LawParams { exponent: Some(0.5), ..p })
-        .unwrap_err()
-        .to_string();
+    let e = registry::build(
+        "power-law",
+        &registry::LawParams {
+            exponent: Some(0.5),
+            ..p
+        },
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("contact.exponent"), "{e}");
     let e = registry::build("power-law", &registry::LawParams { exponent: None, ..p })
         .unwrap_err()
         .to_string();
     assert!(e.contains("contact.exponent"), "{e}");
-    let e = registry::build("power-law", &registry::LawParams { stiffness: Some(-1.0), ..p })
-        .unwrap_err()
-        .to_string();
+    let e = registry::build(
+        "power-law",
+        &registry::LawParams {
+            stiffness: Some(-1.0),
+            ..p
+        },
+    )
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("contact.stiffness"), "{e}");
     // the same checks when a model is given directly
     let species = sphere_chain(2, 1.0, 0.0).species;
     let laws = |m| grainwave_dem::contact::ContactLaws::new(m, 1.0, &species, &[]);
-    assert!(laws(power(4.5, 1.0)).unwrap_err().to_string().contains("contact.exponent"));
-    assert!(laws(power(2.0, f64::NAN)).unwrap_err().to_string().contains("contact.stiffness"));
+    assert!(
+        laws(power(4.5, 1.0))
+            .unwrap_err()
+            .to_string()
+            .contains("contact.exponent")
+    );
+    assert!(
+        laws(power(2.0, f64::NAN))
+            .unwrap_err()
+            .to_string()
+            .contains("contact.stiffness")
+    );
     assert!(laws(power(2.0, 1.0)).unwrap().is_uniform());
 }

@@ -53,7 +53,11 @@ impl NormalLaw for HertzKernel {
         "hertz"
     }
     fn force_energy(&self, k: f64, delta: f64) -> (f64, f64) {
-        if delta > 0.0 { self.elastic(0, k, delta) } else { (0.0, 0.0) }
+        if delta > 0.0 {
+            self.elastic(0, k, delta)
+        } else {
+            (0.0, 0.0)
+        }
     }
     fn stiffness(&self, k: f64, delta: f64) -> f64 {
         1.5 * k * delta.max(0.0).sqrt()

@@ -88,7 +88,11 @@ impl NormalLaw for LogLineContact {
         "hertz-cylinder-log"
     }
     fn force_energy(&self, _k: f64, delta: f64) -> (f64, f64) {
-        if delta > 0.0 { LogLineContact::force_energy(self, delta) } else { (0.0, 0.0) }
+        if delta > 0.0 {
+            LogLineContact::force_energy(self, delta)
+        } else {
+            (0.0, 0.0)
+        }
     }
     fn stiffness(&self, _k: f64, delta: f64) -> f64 {
         LogLineContact::stiffness(self, delta)

@@ -45,7 +45,11 @@ impl NormalLaw for LinearKernel {
         "linear"
     }
     fn force_energy(&self, k: f64, delta: f64) -> (f64, f64) {
-        if delta > 0.0 { self.elastic(0, k, delta) } else { (0.0, 0.0) }
+        if delta > 0.0 {
+            self.elastic(0, k, delta)
+        } else {
+            (0.0, 0.0)
+        }
     }
     fn stiffness(&self, k: f64, _delta: f64) -> f64 {
         k

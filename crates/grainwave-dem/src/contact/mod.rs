@@ -480,7 +480,11 @@ impl ContactLaws {
             None => a.plane_strain_modulus(),
         };
         // the line law's k_t is the linearised law's (k = πE*L/4)
-        let kind = if kind == PairKind::LineLog { PairKind::Linear } else { kind };
+        let kind = if kind == PairKind::LineLog {
+            PairKind::Linear
+        } else {
+            kind
+        };
         self.law_of(kind as u8, None)
             .map_or(0.0, |l| l.tangential_coefficient(k, g, e, r_star))
     }
@@ -574,7 +578,8 @@ impl PairCoeff {
     /// Long-wave solitary-wave speed [m/s] of an uncompressed chain of identical beads with
     /// this contact, from the peak bead velocity (`None` where the law has no closed form).
     pub fn solitary_speed_from_velocity(&self, spacing: f64, mass: f64, v_m: f64) -> Option<f64> {
-        self.law()?.solitary_speed_from_velocity(self.k, spacing, mass, v_m)
+        self.law()?
+            .solitary_speed_from_velocity(self.k, spacing, mass, v_m)
     }
 
     /// As [`PairCoeff::solitary_speed_from_velocity`], from the peak contact force [N].

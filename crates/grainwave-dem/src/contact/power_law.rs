@@ -93,7 +93,11 @@ impl LawKernel for PowerLaw {
     }
     #[inline(always)]
     fn tangential_measure(&self, _kind: u8, delta: f64) -> f64 {
-        if self.n == 1.0 { delta } else { delta.powf(self.n - 1.0) }
+        if self.n == 1.0 {
+            delta
+        } else {
+            delta.powf(self.n - 1.0)
+        }
     }
     #[inline(always)]
     fn tangential_scales(&self, _kind: u8) -> bool {

@@ -30,12 +30,7 @@ pub struct Entry {
 }
 
 /// Every law, in the order help texts list them.
-pub const LAWS: &[Entry] = &[
-    linear::ENTRY,
-    hertz::ENTRY,
-    line_log::ENTRY,
-    power_law::ENTRY,
-];
+pub const LAWS: &[Entry] = &[linear::ENTRY, hertz::ENTRY, line_log::ENTRY, power_law::ENTRY];
 
 /// The law called `name`.
 pub fn by_name(name: &str) -> Option<&'static Entry> {

@@ -14,8 +14,8 @@
 //! contact dissipates D = −W − ΔU_t (U_t the tangential spring's energy). Booking the power
 //! at the step's end instead (−G_{n+1}·v_rel,n+½ Δt) is a right-point rule, first order in Δt.
 use super::{ContactRecord, ForceTotals};
-use crate::contact::tangential::Rolling;
 use crate::contact::LawKernel;
+use crate::contact::tangential::Rolling;
 use crate::neighbor::{PairList, WallList};
 use crate::particles::Rotation;
 use crate::simbox::min_image;
@@ -195,7 +195,13 @@ fn step_dissipation<const D: usize>(
 
 /// Elastic energy of a stored tangential force [J] (released when the contact opens).
 #[inline(always)]
-fn stored_energy<const D: usize, L: LawKernel>(law: &L, ft: &[f64; D], a: f64, kind: u8, kt_coef: f64) -> f64 {
+fn stored_energy<const D: usize, L: LawKernel>(
+    law: &L,
+    ft: &[f64; D],
+    a: f64,
+    kind: u8,
+    kt_coef: f64,
+) -> f64 {
     let kt = if law.tangential_scales(kind) {
         kt_coef * a
     } else {

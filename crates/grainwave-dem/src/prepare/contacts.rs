@@ -5,8 +5,8 @@
 //! describe a state at rest) and, with friction, the stored tangential force of the pair.
 //! Wall contacts carry their normal force only.
 use crate::System;
-use crate::contact::{ContactLaws, NormalLaw, PairKind};
 use crate::contact::line_log::LogLineContact;
+use crate::contact::{ContactLaws, NormalLaw, PairKind};
 use crate::simbox::min_image;
 
 /// One contact.

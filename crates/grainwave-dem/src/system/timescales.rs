@@ -33,7 +33,14 @@ impl ContactTimescales {
     }
 }
 
-fn collision(laws: &ContactLaws, kind: u8, k: f64, line: Option<&LogLineContact>, m: f64, v: f64) -> Option<f64> {
+fn collision(
+    laws: &ContactLaws,
+    kind: u8,
+    k: f64,
+    line: Option<&LogLineContact>,
+    m: f64,
+    v: f64,
+) -> Option<f64> {
     if !(v > 0.0) {
         return None;
     }
