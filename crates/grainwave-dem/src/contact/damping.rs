@@ -42,7 +42,7 @@ impl DampingCoefficients {
     }
 
     /// The pair's damping coefficient for effective mass `m_eff` [kg] and stiffness `k`.
-    pub fn coefficient(&self, kind: PairKind, m_eff: f64, k: f64) -> f64 {
+    pub(crate) fn coefficient(&self, kind: PairKind, m_eff: f64, k: f64) -> f64 {
         let c = match kind {
             PairKind::Linear => self.linear,
             PairKind::Power32 => self.tsuji,

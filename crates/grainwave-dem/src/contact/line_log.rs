@@ -67,7 +67,7 @@ pub fn tangent_stiffness(line: &[Option<LogLineContact>], q: usize, delta: f64) 
 
 /// True for the logarithmic law's kind.
 #[inline(always)]
-pub fn is_line_log(kind: u8) -> bool {
+pub(crate) fn is_line_log(kind: u8) -> bool {
     kind == PairKind::LineLog as u8
 }
 

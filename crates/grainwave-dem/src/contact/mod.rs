@@ -71,10 +71,12 @@ pub enum LinearStiffness {
     Pair(f64),
 }
 
-/// The law family evaluated for one pair.
+/// The law family evaluated for one pair: the contact module's internal tag (stored as a u8
+/// per pair in mixed neighbour lists). Outside this module a contact's law is a
+/// [`PairLaw`] ([`PairCoeff::law`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 #[repr(u8)]
-pub enum PairKind {
+pub(crate) enum PairKind {
     /// F = kδ, U = ½kδ²; dashpot γ δ̇
     Linear = 0,
     /// F = kδ^{3/2}, U = (2/5)kδ^{5/2}; Tsuji dashpot α√(m*k) δ^{1/4} δ̇
@@ -88,8 +90,8 @@ pub enum PairKind {
 /// Coefficients of one contact, fixed while the pair is in the neighbour list.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PairCoeff {
-    /// law family
-    pub kind: PairKind,
+    /// law family (see [`PairCoeff::law`])
+    pub(crate) kind: PairKind,
     /// stiffness coefficient: N/m (linear) or N/m^{3/2} (power 3/2)
     pub k: f64,
     /// damping coefficient multiplying `scale(δ)·δ̇` [N·s/m or N·s/m^{5/4}]
@@ -108,7 +110,9 @@ pub struct PairCoeff {
 pub trait LawKernel: Sync {
     /// True when pairs differ in law (the loops then read each pair's kind).
     const MIXED: bool = false;
-    /// The [`PairKind`] (as u8) of every pair of a uniform kernel (unused when `MIXED`).
+    /// The contact module's tag (an opaque u8, the per-pair value of mixed lists) of every
+    /// pair of a uniform kernel (unused when `MIXED`); only [`mixed::MixedKernel`] reads
+    /// the `kind` arguments below.
     const KIND: u8;
     /// Elastic force F(δ) [N] and elastic energy U(δ) [J] for overlap δ > 0 of pair `p`.
     fn elastic(&self, kind: u8, k: f64, delta: f64) -> (f64, f64);
@@ -360,10 +364,25 @@ impl ContactLaws {
         PairLaw::of_kind(kind, self.power.map_or(f64::NAN, |p| p.n), line)
     }
 
-    /// The kind every pair shares, if all do (the force loop then skips the per-pair dispatch).
-    /// Never [`PairKind::LineLog`]: its per-pair laws are always dispatched per pair.
-    pub fn uniform_kind(&self) -> Option<PairKind> {
-        self.uniform
+    /// The law every contact shares, if all do (the force loops then run its kernel). Never
+    /// the line law: its per-pair laws are always dispatched per pair.
+    pub fn uniform_law(&self) -> Option<PairLaw> {
+        self.law_of(self.uniform? as u8, None)
+    }
+
+    /// The law of contact `q` of a list whose per-contact kinds are `kinds` (empty when the
+    /// system is uniform) and whose line law (if any) is `line`.
+    pub(crate) fn law_in(
+        &self,
+        kinds: &[u8],
+        q: usize,
+        line: Option<&line_log::LogLineContact>,
+    ) -> Option<PairLaw> {
+        let kind = match self.uniform {
+            Some(k) => k as u8,
+            None => kinds.get(q).copied().unwrap_or(PairKind::Power32 as u8),
+        };
+        self.law_of(kind, line)
     }
 
     fn find_uniform_kind(&self) -> Option<PairKind> {

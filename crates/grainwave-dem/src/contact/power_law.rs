@@ -6,8 +6,8 @@
 //!   [`super::LinearStiffness::Pair`]), used for every particle pair. Each particle is a
 //!   half-contact of 2ⁿk (two in series: δ = 2(F/(2ⁿk))^{1/n} = (F/k)^{1/n}), so against a
 //!   rigid wall k_wall = 2ⁿk: n = 1 gives the linear law's 2k, n = 3/2 gives 2√2·k, which is
-//!   Hertz's (4/3)E*√R with R* = R against a flat divided by (4/3)E*√(R/2) between two
-//!   spheres (the wall's E* = E/(1−ν²) is twice the pair's, and √(R/(R/2)) = √2).
+//!   Hertz's own ratio: on a rigid flat (4/3)(E/(1−ν²))√R, between two spheres
+//!   (4/3)(E/(2(1−ν²)))√(R/2), ratio 2·√2 (tests/power_law.rs checks it on the Hertz law).
 //! - **Damping.** The dashpot γδ^{(n−1)/2}δ̇ with γ = α√(m*k) gives a restitution that does
 //!   not depend on the impact speed, for any n. Dimensional argument: with δ = δ_max·x,
 //!   δ_max ∝ (m*v²/k)^{1/(n+1)} and t = (δ_max/v)τ, m*δ̈ = kδⁿ scales as m*v²/δ_max and so

@@ -32,11 +32,12 @@ pub struct PairList {
     /// sum of radii per pair [m], stored only for 1-D lists and chains, whose kernels read
     /// it per pair (empty otherwise: use [`PairList::radius_sum`])
     pub rsum: Vec<f64>,
-    /// law kind per pair ([`crate::contact::PairKind`] as u8; empty when all pairs share one)
+    /// the contact module's law tag per pair (read by `contact::mixed`; empty when all pairs
+    /// share one law)
     pub kind: Vec<u8>,
     /// tangential stiffness coefficient per pair (empty without friction)
     pub kt: Vec<f64>,
-    /// each pair's logarithmic line law ([`crate::contact::PairKind::LineLog`] pairs; `None`
+    /// each pair's logarithmic line law (line-law pairs; `None`
     /// for the others; empty when no pair uses it)
     pub line: Vec<Option<LogLineContact>>,
     stored: Stored,
@@ -73,7 +74,7 @@ impl Stored {
     pub fn for_laws(laws: &ContactLaws) -> Self {
         Stored {
             damp: laws.is_damped(),
-            kind: laws.uniform_kind().is_none(),
+            kind: !laws.is_uniform(),
             kt: laws.tangential().is_active(),
             rsum: false,
             line: laws.has_line_log(),

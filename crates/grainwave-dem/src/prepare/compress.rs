@@ -23,7 +23,7 @@ use super::cell::Cell;
 use super::contacts::contacts;
 use super::fire::{FireOptions, FireReport, minimize};
 use super::stats::stress;
-use crate::contact::{NormalLaw, PairKind};
+use crate::contact::{NormalLaw, PairLaw};
 use crate::{DemError, Servo, System, WallMotion};
 
 /// What to compress to.
@@ -103,16 +103,14 @@ pub struct CompressReport {
 /// for the power law).
 pub fn force_exponent<const D: usize>(sys: &System<D>) -> f64 {
     let laws = sys.laws();
-    match laws.uniform_kind() {
-        // the logarithmic line law is linear up to its logarithm
-        Some(k) => laws
-            .law_of(k as u8, None)
-            .and_then(|l| l.exponent())
-            .unwrap_or(1.0),
+    match laws.uniform_law() {
+        Some(l) => l.exponent().unwrap_or(1.0),
         None => {
             // the logarithmic line law is linear up to its logarithm
             let kinds = &sys.neighbors().pairs.kind;
-            let lin = kinds.iter().filter(|&&k| k != PairKind::Power32 as u8).count();
+            let lin = (0..kinds.len())
+                .filter(|&q| laws.law_in(kinds, q, None) != Some(PairLaw::Hertz))
+                .count();
             if 2 * lin > kinds.len() { 1.0 } else { 1.5 }
         }
     }

@@ -5,8 +5,8 @@
 //! describe a state at rest) and, with friction, the stored tangential force of the pair.
 //! Wall contacts carry their normal force only.
 use crate::System;
-use crate::contact::line_log::LogLineContact;
-use crate::contact::{ContactLaws, NormalLaw, PairKind};
+use crate::contact::NormalLaw;
+use crate::contact::mixed::PairLaw;
 use crate::simbox::min_image;
 
 /// One contact.
@@ -45,12 +45,11 @@ impl<const D: usize> Contact<D> {
 /// Elastic normal force of a contact of `kind` (or of its own logarithmic line law) at
 /// overlap δ [N].
 #[inline]
-fn elastic_force(laws: &ContactLaws, kind: u8, k: f64, line: Option<&LogLineContact>, delta: f64) -> f64 {
+fn elastic_force(law: Option<PairLaw>, k: f64, delta: f64) -> f64 {
     if delta <= 0.0 {
         return 0.0;
     }
-    laws.law_of(kind, line)
-        .map_or(f64::NAN, |l| l.force_energy(k, delta).0)
+    law.map_or(f64::NAN, |l| l.force_energy(k, delta).0)
 }
 
 /// Every closed contact (δ > 0) of the system, pairs first, then walls.
@@ -63,7 +62,6 @@ pub fn contacts<const D: usize>(sys: &System<D>) -> Vec<Contact<D>> {
         sys.simbox.inverse_periodic_lengths(),
     );
     let laws = sys.laws();
-    let uniform = laws.uniform_kind().map(|k| k as u8);
     let hist = sys.tangential_history();
     let mut out = Vec::new();
     let n = p.len().min(list.start.len().saturating_sub(1));
@@ -76,8 +74,7 @@ pub fn contacts<const D: usize>(sys: &System<D>) -> Vec<Contact<D>> {
             if !(delta > 0.0) || r == 0.0 {
                 continue;
             }
-            let kind =
-                uniform.unwrap_or_else(|| list.kind.get(q).copied().unwrap_or(PairKind::Power32 as u8));
+            let law = laws.law_in(&list.kind, q, list.line.get(q).and_then(|c| c.as_ref()));
             let ft = hist.and_then(|h| h.ft.get(q).copied()).unwrap_or([0.0; D]);
             out.push(Contact {
                 i,
@@ -86,13 +83,7 @@ pub fn contacts<const D: usize>(sys: &System<D>) -> Vec<Contact<D>> {
                 normal: std::array::from_fn(|c| d[c] / r),
                 branch: d,
                 overlap_m: delta,
-                normal_force_n: elastic_force(
-                    laws,
-                    kind,
-                    list.stiffness(q, i, j, &p.radius),
-                    list.line.get(q).and_then(|c| c.as_ref()),
-                    delta,
-                ),
+                normal_force_n: elastic_force(law, list.stiffness(q, i, j, &p.radius), delta),
                 tangential_force_n: ft,
             });
         }
@@ -108,7 +99,7 @@ pub fn contacts<const D: usize>(sys: &System<D>) -> Vec<Contact<D>> {
             if !(delta > 0.0) {
                 continue;
             }
-            let kind = wl.kind.get(q).copied().unwrap_or(PairKind::Power32 as u8);
+            let law = laws.law_in(&wl.kind, q, wl.line.get(q).and_then(|c| c.as_ref()));
             let k = wl.k.get(q).copied().unwrap_or(0.0);
             // the wall pushes along −n (n is the wall's outward normal)
             let normal: [f64; D] = std::array::from_fn(|c| -wall.normal[c]);
@@ -119,7 +110,7 @@ pub fn contacts<const D: usize>(sys: &System<D>) -> Vec<Contact<D>> {
                 normal,
                 branch: std::array::from_fn(|c| normal[c] * dist.max(0.0)),
                 overlap_m: delta,
-                normal_force_n: elastic_force(laws, kind, k, wl.line.get(q).and_then(|c| c.as_ref()), delta),
+                normal_force_n: elastic_force(law, k, delta),
                 tangential_force_n: [0.0; D],
             });
         }

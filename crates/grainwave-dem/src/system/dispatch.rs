@@ -2,7 +2,7 @@
 //! or the frictional loop when contacts carry tangential forces; each monomorphised for the
 //! law, damping and recording.
 use super::System;
-use crate::contact::{LawKernel, PairKind, hertz::HertzKernel, linear::LinearKernel, mixed::MixedKernel};
+use crate::contact::{LawKernel, PairLaw, hertz::HertzKernel, linear::LinearKernel, mixed::MixedKernel};
 use crate::forces::frictional::{self, Friction};
 use crate::forces::{self, ContactRecord, ForceTotals, simd::SimdLaw};
 
@@ -11,11 +11,7 @@ impl<const D: usize> System<D> {
     /// law for every pair, no friction, no dashpot, no per-contact recording (it overwrites
     /// the forces instead of accumulating them).
     pub(super) fn dense_selected(&self) -> bool {
-        self.dense_possible()
-            && matches!(
-                self.laws.uniform_kind(),
-                Some(PairKind::Linear | PairKind::Power32)
-            )
+        self.dense_possible() && matches!(self.laws.uniform_law(), Some(PairLaw::Linear | PairLaw::Hertz))
     }
 
     fn dense_possible(&self) -> bool {
@@ -42,26 +38,22 @@ impl<const D: usize> System<D> {
                 t.iter_mut().for_each(|x| *x = 0.0);
             }
         }
-        let power = self.laws.power_law();
         match (
-            self.laws.uniform_kind(),
+            self.laws.uniform_law(),
             self.laws.is_damped(),
             self.record.is_some(),
         ) {
-            (Some(PairKind::Linear), _, _) if dense => self.dense_for(&LinearKernel),
-            (Some(PairKind::Power32), _, _) if dense => self.dense_for(&HertzKernel),
-            (Some(PairKind::Linear), d, r) if simd_chain => self.chain_1d_with(&LinearKernel, d, r),
-            (Some(PairKind::Power32), d, r) if simd_chain => self.chain_1d_with(&HertzKernel, d, r),
-            (Some(PairKind::Linear), d, r) => self.forces_with(&LinearKernel, d, r, frictional),
-            (Some(PairKind::Power32), d, r) => self.forces_with(&HertzKernel, d, r, frictional),
+            (Some(PairLaw::Linear), _, _) if dense => self.dense_for(&LinearKernel),
+            (Some(PairLaw::Hertz), _, _) if dense => self.dense_for(&HertzKernel),
+            (Some(PairLaw::Linear), d, r) if simd_chain => self.chain_1d_with(&LinearKernel, d, r),
+            (Some(PairLaw::Hertz), d, r) if simd_chain => self.chain_1d_with(&HertzKernel, d, r),
+            (Some(PairLaw::Linear), d, r) => self.forces_with(&LinearKernel, d, r, frictional),
+            (Some(PairLaw::Hertz), d, r) => self.forces_with(&HertzKernel, d, r, frictional),
             // the power law has no SIMD kernel (its exponent is a runtime value): the scalar
             // loops, monomorphised for it
-            (Some(PairKind::PowerLaw), d, r) => match power {
-                Some(law) => self.forces_with(&law, d, r, frictional),
-                None => unreachable!("a power-law pair needs the power-law model"),
-            },
+            (Some(PairLaw::Power(law)), d, r) => self.forces_with(&law, d, r, frictional),
             // the logarithmic line law is never uniform: per pair, below
-            (None | Some(PairKind::LineLog), d, r) => self.forces_with(&MixedKernel, d, r, frictional),
+            (None | Some(PairLaw::Line(_)), d, r) => self.forces_with(&MixedKernel, d, r, frictional),
         }
     }
 

@@ -2,8 +2,8 @@
 //! collision time at a characteristic speed over the open contacts, and the shortest period
 //! 2π√(m*/k) of the closed ones (linearised at their overlap).
 use super::System;
-use crate::contact::line_log::LogLineContact;
-use crate::contact::{ContactLaws, NormalLaw};
+use crate::contact::NormalLaw;
+use crate::contact::mixed::PairLaw;
 use crate::simbox::min_image;
 
 /// The shortest time scales [s] (`None` where no contact of that kind exists).
@@ -33,25 +33,6 @@ impl ContactTimescales {
     }
 }
 
-fn collision(
-    laws: &ContactLaws,
-    kind: u8,
-    k: f64,
-    line: Option<&LogLineContact>,
-    m: f64,
-    v: f64,
-) -> Option<f64> {
-    if !(v > 0.0) {
-        return None;
-    }
-    laws.law_of(kind, line)?.collision_time_bound(k, m, v)
-}
-
-fn tangent(laws: &ContactLaws, kind: u8, k: f64, line: Option<&LogLineContact>, delta: f64) -> f64 {
-    laws.law_of(kind, line)
-        .map_or(f64::NAN, |l| l.stiffness(k, delta))
-}
-
 impl<const D: usize> System<D> {
     /// Time scales of every pair in the neighbour list and every wall candidate, with open
     /// contacts colliding at `speed` [m/s].
@@ -62,13 +43,18 @@ impl<const D: usize> System<D> {
             self.simbox.periodic_lengths(),
             self.simbox.inverse_periodic_lengths(),
         );
-        let uniform = self.laws.uniform_kind().map(|k| k as u8);
         let laws = &self.laws;
         let (mut coll, mut per) = (f64::INFINITY, f64::INFINITY);
-        let mut see = |kind: u8, k: f64, line: Option<&LogLineContact>, m: f64, delta: f64| {
+        // closed contacts: the period of their tangent stiffness; open ones: the law's
+        // collision time bound at `speed`
+        let mut see = |law: Option<PairLaw>, k: f64, m: f64, delta: f64| {
             if delta > 0.0 {
-                per = per.min(2.0 * std::f64::consts::PI * (m / tangent(laws, kind, k, line, delta)).sqrt());
-            } else if let Some(t) = collision(laws, kind, k, line, m, speed) {
+                let kt = law.map_or(f64::NAN, |l| l.stiffness(k, delta));
+                per = per.min(2.0 * std::f64::consts::PI * (m / kt).sqrt());
+            } else if let Some(t) = law
+                .filter(|_| speed > 0.0)
+                .and_then(|l| l.collision_time_bound(k, m, speed))
+            {
                 coll = coll.min(t);
             }
         };
@@ -79,11 +65,9 @@ impl<const D: usize> System<D> {
                     .map(|c| min_image(p.pos[c][i] - p.pos[c][j], l[c], il[c]).powi(2))
                     .sum();
                 let m = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
-                let kind = uniform.unwrap_or_else(|| list.kind[q]);
                 see(
-                    kind,
+                    laws.law_in(&list.kind, q, list.line.get(q).and_then(|c| c.as_ref())),
                     list.stiffness(q, i, j, &p.radius),
-                    list.line.get(q).and_then(|c| c.as_ref()),
                     m,
                     list.radius_sum(q, i, j, &p.radius) - r2.sqrt(),
                 );
@@ -93,9 +77,8 @@ impl<const D: usize> System<D> {
             for (q, &i) in wl.i.iter().enumerate() {
                 let i = i as usize;
                 see(
-                    wl.kind[q],
+                    laws.law_in(&wl.kind, q, wl.line.get(q).and_then(|c| c.as_ref())),
                     wl.k[q],
-                    wl.line.get(q).and_then(|c| c.as_ref()),
                     p.mass[i],
                     p.radius[i] - w.distance(&p.position(i)),
                 );

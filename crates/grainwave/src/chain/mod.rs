@@ -10,7 +10,6 @@ pub mod theory;
 
 use crate::RunError;
 use grainwave_dem::chain::{ChainLayout, ChainSpec, Excitation, tangent_stiffness};
-use grainwave_dem::contact::PairKind;
 use grainwave_dem::measure::{Arrivals, ContactEvents, EnergyMonitor, TimeSeries, WallSeries};
 use grainwave_dem::{Integrator, System};
 use grainwave_io::scenario::{Loaded, schema::IntegratorName};
@@ -266,24 +265,8 @@ pub fn timescales(spec: &ChainSpec, layout: &ChainLayout) -> Timescales {
             let k = tangent_stiffness(c, d0);
             period = period.min(2.0 * std::f64::consts::PI * (m_eff / k).sqrt());
         } else if v > 0.0 {
-            let tc = match c.kind {
-                PairKind::Linear => {
-                    grainwave_theory::linear::collision(c.k, m_eff, v).map(|c| c.contact_time_s)
-                }
-                PairKind::Power32 => {
-                    grainwave_theory::hertz::collision(c.k, m_eff, v).map(|c| c.contact_time_s)
-                }
-                PairKind::LineLog => {
-                    match c
-                        .line
-                        .and_then(|l| grainwave_dem::contact::line_log::collision_time_bound(&l, m_eff, v))
-                    {
-                        Some(t) => Ok(t),
-                        None => continue,
-                    }
-                }
-            };
-            if let Ok(tc) = tc {
+            // the law's collision time (the line law: a cheap lower bound)
+            if let Some(tc) = c.collision_time_bound(m_eff, v) {
                 collision = collision.min(tc);
             }
         }

@@ -199,7 +199,7 @@ fn dispersion(o: &Outcome, s: &Summary, dir: &Path) -> Result<bool, RunError> {
 
 fn linear_k(o: &Outcome) -> Option<f64> {
     let c = o.layout.pair_coeff.get(1)?;
-    (c.kind == grainwave_dem::contact::PairKind::Linear).then_some(c.k)
+    (c.law() == Some(grainwave_dem::contact::PairLaw::Linear)).then_some(c.k)
 }
 
 fn wall_forces(o: &Outcome, dir: &Path) -> Result<(), RunError> {

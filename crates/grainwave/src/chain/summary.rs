@@ -2,7 +2,7 @@
 //! `docs/summary.schema.json` are a contract; more may be added.
 use super::Outcome;
 use super::theory::{self, TheorySummary};
-use grainwave_dem::contact::PairKind;
+use grainwave_dem::contact::PairLaw;
 use grainwave_dem::measure::{Body, fit};
 use grainwave_io::provenance::Provenance;
 use serde::Serialize;
@@ -210,9 +210,10 @@ pub fn describe(o: &Outcome) -> String {
             _ => ", touching".to_string(),
         }
     };
-    let law = match o.layout.pair_coeff.first().map(|c| c.kind) {
-        Some(grainwave_dem::contact::PairKind::LineLog) => " (logarithmic line contacts)",
-        _ => "",
+    let law = match o.layout.pair_coeff.first().and_then(|c| c.law()) {
+        Some(PairLaw::Line(_)) => " (logarithmic line contacts)".to_string(),
+        Some(PairLaw::Power(p)) => format!(" (power-law contacts F = kδ^{})", p.n),
+        _ => String::new(),
     };
     format!("{}-bead chain of {shape}s{law}{comp}, {exc}", s.count())
 }
@@ -305,7 +306,7 @@ pub fn build(o: &Outcome) -> Summary {
         .map(|e| e.max_overlap_m)
         .fold(0.0, f64::max);
     let ratio = max_ov / r_min;
-    let hertz = o.layout.pair_coeff.iter().any(|c| c.kind == PairKind::Power32);
+    let hertz = o.layout.pair_coeff.iter().any(|c| c.law() == Some(PairLaw::Hertz));
     if hertz && ratio > 0.1 {
         warnings.push(format!(
             "overlaps reached δ/R = {ratio:.3}, beyond δ/R = 0.1 where the Hertz law is valid (small strains)"

@@ -1,7 +1,7 @@
 //! The closed forms that apply to a chain, evaluated beside the measurement
 //! (`summary.json` → `theory.*`; formulas in `docs/theory.md` and physics.md §2–§6).
 use grainwave_dem::chain::{ChainLayout, ChainSpec, Excitation, force_for_overlap, tangent_stiffness};
-use grainwave_dem::contact::PairKind;
+use grainwave_dem::contact::{PairCoeff, PairLaw};
 use grainwave_theory::{self as th, nesterenko::Constants};
 use serde::Serialize;
 
@@ -65,8 +65,10 @@ pub struct Uniform {
     pub radius: f64,
     /// bead mass [kg]
     pub mass: f64,
-    /// law
-    pub kind: PairKind,
+    /// law (`None`: a line contact without its law)
+    pub law: Option<PairLaw>,
+    /// the pair's coefficients
+    pub coeff: PairCoeff,
     /// pair coefficient
     pub k: f64,
 }
@@ -84,7 +86,8 @@ pub fn uniform(spec: &ChainSpec, layout: &ChainLayout) -> Option<Uniform> {
     same.then_some(Uniform {
         radius: r,
         mass: m,
-        kind: c.kind,
+        law: c.law(),
+        coeff: *c,
         k: c.k,
     })
 }
@@ -119,12 +122,8 @@ fn first_collision(spec: &ChainSpec, layout: &ChainLayout) -> Option<th::collisi
     }
     let c = layout.pair_coeff[0];
     let m_eff = layout.masses[0] * layout.masses[1] / (layout.masses[0] + layout.masses[1]);
-    match c.kind {
-        PairKind::Linear => th::linear::collision(c.k, m_eff, v).ok(),
-        PairKind::Power32 => th::hertz::collision(c.k, m_eff, v).ok(),
-        // the law's own energy integral
-        PairKind::LineLog => c.line.and_then(|l| l.collision(m_eff, v).ok()),
-    }
+    // the law's own closed form (the line law: its energy integral)
+    c.collision(m_eff, v)
 }
 
 /// Theory for this chain, given the measured peak velocity and peak force.
@@ -153,7 +152,7 @@ pub fn report(
         t.linear_stiffness_n_per_m = Some(k);
         t.sound_speed_m_per_s = th::chain::sound_speed(spacing, k, u.mass).ok();
         t.cutoff_frequency_hz = th::chain::cutoff_frequency(k, u.mass).ok();
-        if let (Some(fm), Some(c0), PairKind::Power32) = (peak_force, t.sound_speed_m_per_s, u.kind) {
+        if let (Some(fm), Some(c0), Some(PairLaw::Hertz)) = (peak_force, t.sound_speed_m_per_s, u.law) {
             let fr = fm / f0;
             t.force_ratio = Some(fr);
             if matches!(spec.excitation, Excitation::Striker { .. }) {
@@ -161,8 +160,8 @@ pub fn report(
             }
         }
     } else if gap == Some(0.0) {
-        match u.kind {
-            PairKind::Power32 => {
+        match u.law {
+            Some(PairLaw::Hertz) => {
                 let spacing = diameter;
                 if let Some(vm) = peak_velocity.filter(|v| *v > 0.0) {
                     t.nesterenko_speed_from_velocity_m_per_s =
@@ -179,12 +178,22 @@ pub fn report(
                         th::nesterenko::speed_from_force(Constants::Discrete, spacing, u.k, u.mass, fm).ok();
                 }
             }
-            PairKind::Linear => {
+            Some(PairLaw::Linear) => {
                 t.sound_speed_m_per_s = th::chain::sound_speed(diameter, u.k, u.mass).ok();
                 t.cutoff_frequency_hz = th::chain::cutoff_frequency(u.k, u.mass).ok();
             }
+            // the power law: Nesterenko's long-wave speed for its exponent (no discrete constants)
+            Some(PairLaw::Power(_)) => {
+                let c = u.coeff;
+                t.nesterenko_speed_from_velocity_m_per_s = peak_velocity
+                    .filter(|v| *v > 0.0)
+                    .and_then(|vm| c.solitary_speed_from_velocity(diameter, u.mass, vm));
+                t.nesterenko_speed_from_force_m_per_s = peak_force
+                    .filter(|f| *f > 0.0)
+                    .and_then(|fm| c.solitary_speed_from_force(diameter, u.mass, fm));
+            }
             // zero stiffness at δ = 0: no linear sound speed, no solitary-wave closed form
-            PairKind::LineLog => {}
+            Some(PairLaw::Line(_)) | None => {}
         }
     }
     if let (Some(d), Excitation::Striker { velocity_m_s, .. }) = (gap, spec.excitation)
@@ -200,16 +209,16 @@ pub fn report(
     {
         let (f0, d0) = stat.unwrap_or((0.0, 0.0));
         let c = layout.pair_coeff[1];
-        t.shock_speed_m_per_s = match u.kind {
-            PairKind::Power32 if f0 == 0.0 => th::shock::sonic_vacuum_speed(diameter, u.k, u.mass, up)
+        t.shock_speed_m_per_s = match u.law {
+            Some(PairLaw::Hertz) if f0 == 0.0 => th::shock::sonic_vacuum_speed(diameter, u.k, u.mass, up)
                 .ok()
                 .map(|v| th::shock::Shock {
                     speed_m_per_s: v,
                     overlap_behind_m: f64::NAN,
                     force_behind_n: f64::NAN,
                 }),
-            PairKind::Power32 => th::shock::hertz_shock(up, u.k, f0, diameter, u.mass).ok(),
-            PairKind::Linear | PairKind::LineLog => {
+            Some(PairLaw::Hertz) => th::shock::hertz_shock(up, u.k, f0, diameter, u.mass).ok(),
+            _ => {
                 th::shock::rankine_hugoniot(up, d0.max(0.0), diameter - d0.max(0.0), u.mass, |d| {
                     force_for_overlap(&c, d)
                 })
