@@ -306,7 +306,11 @@ pub fn build(o: &Outcome) -> Summary {
         .map(|e| e.max_overlap_m)
         .fold(0.0, f64::max);
     let ratio = max_ov / r_min;
-    let hertz = o.layout.pair_coeff.iter().any(|c| c.law() == Some(PairLaw::Hertz));
+    let hertz = o
+        .layout
+        .pair_coeff
+        .iter()
+        .any(|c| c.law() == Some(PairLaw::Hertz));
     if hertz && ratio > 0.1 {
         warnings.push(format!(
             "overlaps reached δ/R = {ratio:.3}, beyond δ/R = 0.1 where the Hertz law is valid (small strains)"

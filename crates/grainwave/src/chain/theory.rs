@@ -218,12 +218,10 @@ pub fn report(
                     force_behind_n: f64::NAN,
                 }),
             Some(PairLaw::Hertz) => th::shock::hertz_shock(up, u.k, f0, diameter, u.mass).ok(),
-            _ => {
-                th::shock::rankine_hugoniot(up, d0.max(0.0), diameter - d0.max(0.0), u.mass, |d| {
-                    force_for_overlap(&c, d)
-                })
-                .ok()
-            }
+            _ => th::shock::rankine_hugoniot(up, d0.max(0.0), diameter - d0.max(0.0), u.mass, |d| {
+                force_for_overlap(&c, d)
+            })
+            .ok(),
         }
         .map(|s| s.speed_m_per_s);
     }
