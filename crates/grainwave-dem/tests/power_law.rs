@@ -285,7 +285,7 @@ fn cone_chain_solitary_speed_scales_as_the_cube_root_with_nesterenko_prefactor()
     }
     let fit = grainwave_dem::measure::fit::line(&lx, &ly).unwrap();
     let want = (n - 1.0) / (n + 1.0);
-    println!("fitted exponent {:.5} (theory {want:.5})", fit.slope);
+    println!("fitted exponent {:.6} (theory {want:.6})", fit.slope);
     assert!((fit.slope - want).abs() < 0.005, "{}", fit.slope);
     // the discrete chain's constant: universal (the same at every amplitude) and close to
     // the long-wave one
