@@ -34,7 +34,7 @@ fn defaults_and_overrides() {
     let s = &l.scenario;
     assert_eq!(s.chain.as_ref().unwrap().count, 20);
     assert!(matches!(s.chain.as_ref().unwrap().gap, scenario::schema::GapSpec::One(g) if g == -1e-4));
-    assert_eq!(s.contact.model, scenario::schema::ModelName::Linear);
+    assert_eq!(s.contact.model.name(), "linear");
     assert_eq!(s.measure.arrival_threshold, 0.01);
     // the resolved scenario reproduces itself
     let again = scenario::load_str("r.toml", &s.to_toml(), &[]).unwrap();

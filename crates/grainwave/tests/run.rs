@@ -308,3 +308,115 @@ fn the_logarithmic_line_law_runs_with_its_own_theory() {
     );
     assert!(!tmp.path().join("bad").exists());
 }
+
+#[test]
+fn the_power_law_runs_a_chain_with_its_own_theory_and_checks_its_keys() {
+    let tmp = tempfile::tempdir().unwrap();
+    // n = 2 (cone): Nesterenko's long-wave speed, which the discrete chain undershoots by
+    // C_v/C_v(long-wave) = 0.855255/0.873580 = 0.979 (theory.md, the power law)
+    let out = tmp.path().join("cone");
+    let o = run(&[
+        "run",
+        example("cone_chain.toml").to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "output.plots=false",
+        "-q",
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let s: Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["contact_model"], "power-law");
+    assert_eq!(s["wave"]["theory"], "nesterenko_speed_from_velocity");
+    let rel = s["wave"]["relative_difference"].as_f64().unwrap();
+    assert!(
+        (rel - (0.855255 / 0.873580 - 1.0)).abs() < 2e-3,
+        "cone chain vs long wave: {rel}"
+    );
+    // the binary collision time of F = kδ² (theory) against the summary's first contact
+    // that is not a chain pulse: the theory value is positive and finite
+    assert!(s["theory"]["contact_time_s"].as_f64().unwrap() > 0.0);
+
+    // n = 3/2 with Hertz's k = (4/3)E*√R* gives the Hertz chain's numbers to round-off
+    let (e, nu, r) = (1.4e6_f64, 0.4_f64, 3e-3_f64);
+    let k_hertz = 4.0 / 3.0 * (e / (2.0 * (1.0 - nu * nu))) * (r / 2.0).sqrt();
+    let mut speeds = Vec::new();
+    for (name, extra) in [
+        ("hertz", vec![]),
+        (
+            "n15",
+            vec![
+                "contact.model=\"power-law\"".to_string(),
+                "contact.exponent=1.5".to_string(),
+                format!("contact.stiffness={k_hertz:e}"),
+            ],
+        ),
+    ] {
+        let out = tmp.path().join(name);
+        let mut args = vec![
+            "run".to_string(),
+            example("hertz_chain.toml").to_str().unwrap().to_string(),
+            "--out".into(),
+            out.to_str().unwrap().into(),
+            "-q".into(),
+            "--set".into(),
+            "output.plots=false".into(),
+        ];
+        for x in extra {
+            args.push("--set".into());
+            args.push(x);
+        }
+        let o = bin().args(&args).output().unwrap();
+        assert!(o.status.success(), "{name}: {}", text(&o));
+        let s: Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+        speeds.push(s["wave"]["speed_m_per_s"].as_f64().unwrap());
+    }
+    assert!((speeds[1] / speeds[0] - 1.0).abs() < 1e-9, "{speeds:?}");
+
+    // bad keys name the key and what would be valid
+    let cases: &[(&[&str], &str)] = &[
+        (&["contact.exponent=2.0"], "contact.exponent"),
+        (
+            &["contact.model=\"power-law\"", "contact.stiffness=1e6"],
+            "contact.exponent",
+        ),
+        (
+            &["contact.model=\"power-law\"", "contact.exponent=2.0"],
+            "contact.stiffness",
+        ),
+        (
+            &[
+                "contact.model=\"power-law\"",
+                "contact.exponent=5.0",
+                "contact.stiffness=1e6",
+            ],
+            "exponent",
+        ),
+        (
+            &[
+                "contact.model=\"power-law\"",
+                "contact.exponent=2.0",
+                "contact.stiffness=-1",
+            ],
+            "stiffness",
+        ),
+    ];
+    for (sets, needle) in cases {
+        let out = tmp.path().join("bad");
+        let mut args = vec![
+            "run".to_string(),
+            example("hertz_chain.toml").to_str().unwrap().to_string(),
+            "--out".into(),
+            out.to_str().unwrap().into(),
+        ];
+        for x in sets.iter() {
+            args.push("--set".into());
+            args.push(x.to_string());
+        }
+        let o = bin().args(&args).output().unwrap();
+        assert!(!o.status.success(), "{sets:?} should fail");
+        assert!(text(&o).contains(needle), "{sets:?}: {}", text(&o));
+        assert!(!out.exists(), "no folder for invalid input");
+    }
+}

@@ -4,7 +4,6 @@ use super::schema::*;
 use super::values::OneOrMany;
 use super::{Loaded, ScenarioError, dem_error};
 use grainwave_dem::chain::{ChainSpec, EndWall, Excitation};
-use grainwave_dem::contact::{LinearStiffness, NormalModel};
 use grainwave_dem::{Material, Shape, Species};
 use rand::SeedableRng;
 use rand_distr::Distribution as _;
@@ -238,26 +237,7 @@ pub fn to_chain_spec(l: &Loaded) -> Result<ChainSpec, ScenarioError> {
         }
     };
     // contact
-    let model = match s.contact.model {
-        ModelName::Hertz | ModelName::HertzCylinderLog => {
-            if let StiffnessSpec::Value(_) = s.contact.stiffness {
-                return Err(l.error_at(
-                    "contact.stiffness",
-                    "a stiffness number applies to the linear law only (contact.model = \"linear\"); the Hertz law \
-                     takes its stiffness from the material",
-                ));
-            }
-            if s.contact.model == ModelName::Hertz {
-                NormalModel::Hertz
-            } else {
-                NormalModel::HertzCylinderLog
-            }
-        }
-        ModelName::Linear => NormalModel::Linear(match s.contact.stiffness {
-            StiffnessSpec::Material => LinearStiffness::Material,
-            StiffnessSpec::Value(k) => LinearStiffness::Pair(k),
-        }),
-    };
+    let model = super::contact::normal_model(l)?;
     // excitation
     let excitation = match (&s.striker, &s.piston) {
         (Some(st), None) => {

@@ -203,13 +203,19 @@ pub const KEYS: &[KeyDoc] = &[
         "contact.model",
         "—",
         "\"hertz\"",
-        "\"hertz\": spheres F = (4/3)E*√R*δ^{3/2}, cylinders the linearised line contact k = πE*L/4; \"hertz-cylinder-log\": as \"hertz\", but cylinders touch each other and walls with the logarithmic line law δ = (P'/(πE*))[ln(4R₁/b) + ln(4R₂/b) − 1] (physics.md §1; elastic only: `contact.restitution` must be 1; walls are rigid flats, no wall material); \"linear\": F = kδ. The summary names the model (`contact_model`)."
+        "\"hertz\": spheres F = (4/3)E*√R*δ^{3/2}, cylinders the linearised line contact k = πE*L/4; \"hertz-cylinder-log\": as \"hertz\", but cylinders touch each other and walls with the logarithmic line law δ = (P'/(πE*))[ln(4R₁/b) + ln(4R₂/b) − 1] (physics.md §1; elastic only: `contact.restitution` must be 1; walls are rigid flats, no wall material); \"linear\": F = kδ; \"power-law\": F = kδⁿ for every pair with `contact.stiffness` k and `contact.exponent` n (1 linear, 1.5 Hertz, 2 cone; a bead on a rigid wall has 2ⁿk; theory.md, the power law). The valid names are the engine's law registry (`grainwave_dem::contact::registry::LAWS`). The summary names the model (`contact_model`)."
     ),
     k!(
         "contact.stiffness",
         "N/m",
         "\"material\"",
-        "Linear law: \"material\" (cylinders: k = πE*L/4) or a pair stiffness between two identical beads (each bead is then a spring of 2k; a bead on a rigid wall has 2k). Spheres with the linear law need a number."
+        "Linear law: \"material\" (cylinders: k = πE*L/4) or a pair stiffness between two identical beads (each bead is then a spring of 2k; a bead on a rigid wall has 2k). Spheres with the linear law need a number. Power law: k in N/mⁿ (required)."
+    ),
+    k!(
+        "contact.exponent",
+        "—",
+        "none",
+        "Power law only: the exponent n of F = kδⁿ, 1 ≤ n ≤ 4 (required with contact.model = \"power-law\", an error with any other law)."
     ),
     k!(
         "contact.restitution",

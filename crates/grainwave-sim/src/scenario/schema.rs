@@ -260,10 +260,52 @@ pub struct ChainSection {
     pub dimer: Option<DimerSpec>,
 }
 
-named_choice!(
-    /// `contact.model`
-    ModelName { Hertz => "hertz", HertzCylinderLog => "hertz-cylinder-log", Linear => "linear" }
-);
+/// `contact.model`: the name of a law in grainwave-dem's registry
+/// ([`grainwave_dem::contact::registry::LAWS`]), so that a new law needs no change here.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ModelName(&'static str);
+
+impl ModelName {
+    /// The Hertz law, the default.
+    pub const HERTZ: ModelName = ModelName("hertz");
+
+    /// The law called `name`, if the registry has it.
+    pub fn from_name(name: &str) -> Option<ModelName> {
+        grainwave_dem::contact::registry::by_name(name).map(|e| ModelName(e.name))
+    }
+
+    /// The scenario name.
+    pub fn name(&self) -> &'static str {
+        self.0
+    }
+
+    /// The law's registry entry.
+    pub fn entry(&self) -> &'static grainwave_dem::contact::registry::Entry {
+        grainwave_dem::contact::registry::by_name(self.0).expect("a ModelName is a registered law")
+    }
+}
+
+impl Serialize for ModelName {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.0)
+    }
+}
+
+impl<'de> Deserialize<'de> for ModelName {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let s = String::deserialize(d)?;
+        ModelName::from_name(&s).ok_or_else(|| {
+            serde::de::Error::custom(format!(
+                "unknown value \"{s}\"; valid: {}",
+                grainwave_dem::contact::registry::names()
+                    .iter()
+                    .map(|n| format!("\"{n}\""))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ))
+        })
+    }
+}
 
 /// `contact.stiffness`: "material" or a pair stiffness [N/m].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -301,12 +343,15 @@ impl<'de> Deserialize<'de> for StiffnessSpec {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ContactSection {
-    /// "hertz", "hertz-cylinder-log" or "linear"
+    /// "hertz", "hertz-cylinder-log", "linear" or "power-law"
     #[serde(default = "default_model")]
     pub model: ModelName,
-    /// linear law: "material" (cylinders) or a pair stiffness [N/m]
+    /// linear law: "material" (cylinders) or a pair stiffness [N/m]; power law: k [N/mⁿ]
     #[serde(default)]
     pub stiffness: StiffnessSpec,
+    /// power law: the exponent n of F = kδⁿ (1 ≤ n ≤ 4)
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub exponent: Option<f64>,
     /// restitution coefficient e in (0, 1]; 1 = elastic
     #[serde(default = "one_f")]
     pub restitution: f64,
@@ -334,8 +379,9 @@ fn no_tangential() -> TangentialName {
 impl Default for ContactSection {
     fn default() -> Self {
         ContactSection {
-            model: ModelName::Hertz,
+            model: ModelName::HERTZ,
             stiffness: StiffnessSpec::Material,
+            exponent: None,
             restitution: 1.0,
             tangential: TangentialName::None,
             friction: 0.0,
@@ -496,7 +542,7 @@ fn default_distribution() -> Distribution {
     Distribution::Uniform
 }
 fn default_model() -> ModelName {
-    ModelName::Hertz
+    ModelName::HERTZ
 }
 fn default_threshold() -> f64 {
     0.01
