@@ -178,6 +178,7 @@ pub fn signal(e: grainwave_signal::SignalError) -> PyErr {
     use grainwave_signal::SignalError as E;
     match e {
         E::Io(i) => io(i),
+        E::Plot(p) => PyRuntimeError::new_err(format!("drawing a plot failed: {p}")),
         E::Config {
             at,
             key,

@@ -6,10 +6,12 @@ use crate::convert::{arr1, to_py};
 use crate::errors::{self, catch, guard, panicked};
 use crate::progress::Reporter;
 use crate::record::PyRecord;
+use grainwave_io::outdir::OutDir;
 use grainwave_signal::batch;
 use grainwave_signal::config::TofConfig;
 use grainwave_signal::fit::{self as gfit, FitInput, FitKind};
 use grainwave_signal::pressure::Context;
+use grainwave_signal::summary;
 use grainwave_signal::tof::{self as gtof, RecordResult};
 use numpy::{AllowTypeChange, PyArrayLike1};
 use pyo3::prelude::*;
@@ -110,7 +112,7 @@ pub fn tof<'py>(
     Ok(d)
 }
 
-/// tof_batch(inputs, config=None, progress=None) -> dict
+/// tof_batch(inputs, config=None, progress=None, *, out=None, overwrite=False, plots=True) -> dict
 ///
 /// `grainwave tof` on many records, in parallel and without the GIL: `inputs` is a path, a
 /// folder (its record files), a glob (`"data/wave_*.csv"`) or a list of them; `config` as
@@ -118,15 +120,29 @@ pub fn tof<'py>(
 /// `results` (one dict per analysed and selected record, the rows of results.csv),
 /// `skipped` (`file`, `reason`), `fits` (the `fits` of summary.json: every model with its
 /// parameters, standard errors, intervals, R², residuals; `bins`; `failed`), `files`,
-/// `analysed`. Ctrl-C stops between files.
+/// `analysed`, `config` and `summary` (summary.json of `grainwave tof` on the same inputs,
+/// built by the same library function: `counts`, `speed`, `fits`, `pressure`, ...). With
+/// `out` the folder of `grainwave tof --out` is written (results.csv, skipped.csv,
+/// summary.json and, with `plots`, the figures); an existing folder is replaced only with
+/// `overwrite`. Ctrl-C stops between files.
 #[pyfunction]
-#[pyo3(signature = (inputs, config = None, progress = None))]
+#[pyo3(signature = (inputs, config = None, progress = None, *, out = None, overwrite = false, plots = true))]
+#[allow(clippy::too_many_arguments)]
 pub fn tof_batch<'py>(
     py: Python<'py>,
     inputs: &Bound<'py, PyAny>,
     config: Option<&Bound<'py, PyAny>>,
     progress: Option<&Bound<'py, PyAny>>,
+    out: Option<&Bound<'py, PyAny>>,
+    overwrite: bool,
+    plots: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
+    let started = std::time::Instant::now();
+    let config_file = match config {
+        Some(c) if !c.is_none() && c.cast::<PyDict>().is_err() => Some(path_of(py, c)?.display().to_string()),
+        _ => None,
+    };
+    let out = out.filter(|o| !o.is_none()).map(|o| path_of(py, o)).transpose()?;
     let cfg = self::config(py, config)?;
     let list: Vec<PathBuf> = if inputs.is_instance_of::<PyString>() || inputs.hasattr("__fspath__")? {
         vec![path_of(py, inputs)?]
@@ -170,9 +186,39 @@ pub fn tof_batch<'py>(
         c.attach_all(&mut all.results);
     }
     let results = batch::select(all.results, &cfg);
-    let fits = py
-        .detach(|| catch(|| batch::fit_results(&results, &cfg)))
-        .map_err(panicked)?;
+    let info = summary::RunInfo {
+        mode: "batch",
+        inputs: list.iter().map(|p| p.display().to_string()).collect(),
+        config_file,
+        files: n_files,
+        analysed,
+    };
+    let fits = match &out {
+        Some(target) => write_folder(
+            py,
+            target,
+            overwrite,
+            plots,
+            &results,
+            &all.skipped,
+            &cfg,
+            ctx.as_ref(),
+            &info,
+            started,
+        )?,
+        None => py
+            .detach(|| catch(|| batch::fit_results(&results, &cfg)))
+            .map_err(panicked)?,
+    };
+    let sum = summary::build(
+        &results,
+        &all.skipped,
+        &fits,
+        &cfg,
+        ctx.as_ref(),
+        &info,
+        started.elapsed().as_secs_f64(),
+    );
     let d = PyDict::new(py);
     let rows = PyList::empty(py);
     for r in &results {
@@ -184,7 +230,59 @@ pub fn tof_batch<'py>(
     d.set_item("files", n_files)?;
     d.set_item("analysed", analysed)?;
     d.set_item("config", to_py(py, &cfg)?)?;
+    d.set_item("summary", to_py(py, &sum)?)?;
     Ok(d)
+}
+
+/// The folder of `grainwave tof --out` (tables, summary, figures), as the CLI writes it:
+/// failure.txt and an error when no record could be analysed. Returns the fits.
+#[allow(clippy::too_many_arguments)]
+fn write_folder(
+    py: Python<'_>,
+    target: &Path,
+    overwrite: bool,
+    plots: bool,
+    results: &[RecordResult],
+    skipped: &[batch::Skipped],
+    cfg: &TofConfig,
+    ctx: Option<&Context>,
+    info: &summary::RunInfo,
+    started: std::time::Instant,
+) -> PyResult<batch::FitSummary> {
+    let dir = guard(|| OutDir::create(target, overwrite).map_err(errors::io))?;
+    let written = py
+        .detach(|| {
+            catch(
+                || -> Result<batch::FitSummary, (String, grainwave_signal::SignalError)> {
+                    let fits = summary::write_folder(dir.path(), results, skipped, cfg, ctx, info, started)
+                        .map_err(|e| (format!("grainwave tof failed: {e}"), e))?;
+                    if info.analysed > 0 && plots {
+                        grainwave_signal::plots::tof_figures(dir.path(), results, &fits, cfg, None)
+                            .map_err(|e| (format!("plotting failed: {e}"), e))?;
+                    }
+                    Ok(fits)
+                },
+            )
+        })
+        .map_err(panicked)?;
+    match written {
+        Ok(fits) if info.analysed > 0 => {
+            guard(|| dir.commit().map_err(errors::io))?;
+            Ok(fits)
+        }
+        Ok(_) => {
+            let msg = format!(
+                "no record could be analysed ({} skipped; see skipped.csv)",
+                skipped.len()
+            );
+            guard(|| dir.fail(&msg).map_err(errors::io))?;
+            Err(errors::value(msg))
+        }
+        Err((msg, e)) => {
+            guard(|| dir.fail(&msg).map_err(errors::io))?;
+            Err(errors::signal(e))
+        }
+    }
 }
 
 fn kind_of(name: &str) -> PyResult<FitKind> {

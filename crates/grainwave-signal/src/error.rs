@@ -61,6 +61,10 @@ pub enum SignalError {
     #[error(transparent)]
     #[diagnostic(transparent)]
     Io(#[from] grainwave_io::IoError),
+    /// A figure could not be drawn or written.
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Plot(#[from] grainwave_io::plot::PlotError),
 }
 
 impl SignalError {

@@ -10,6 +10,8 @@
 //! - [`batch`]: inputs, parallel analysis of many files, selection, fits of a set.
 //! - [`config`]: the `tof.toml` settings, every key documented in `docs/tof.md`.
 //! - [`results`]: `results.csv` and `skipped.csv`.
+//! - [`summary`]: `summary.json` of `grainwave tof` (counts, speed statistics, fits) and
+//!   the writer of a result folder's tables.
 //! - [`synth`]: synthetic two-pulse records with a known delay.
 //! - [`plots`]: the figures (traces with picks, speed vs amplitude, histograms, pressure).
 //! - [`pressure`]: PicoLog logs, calibration, flight phases.
@@ -28,6 +30,7 @@ pub mod read;
 pub mod record;
 pub mod results;
 pub mod segment;
+pub mod summary;
 pub mod synth;
 pub mod time;
 pub mod tof;

@@ -6,13 +6,15 @@
 //!   bin means (thesis Figs. 3.16–3.17, 3.22);
 //! - [`speed_histograms`]: a histogram of the speeds in each amplitude bin (Fig. 3.11);
 //! - [`pressure`]: calibrated pressure per sensor with the flight phases shaded
-//!   (Figs. 3.18–3.20).
+//!   (Figs. 3.18–3.20);
+//! - [`tof_figures`]: the figures of a `grainwave tof` folder.
 use crate::batch::FitSummary;
+use crate::config::TofConfig;
 use crate::fit::binning::Bin;
 use crate::pressure::{Calibrated, Phase};
 use crate::tof::{Analysis, RecordResult};
 use grainwave_io::plot::{Bins, Color, Figure, LegendPos, Marker, PlotError};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Three significant digits.
 fn sig(v: f64) -> String {
@@ -291,4 +293,32 @@ pub fn pressure(
         ax.legend(LegendPos::Hidden);
     }
     fig.save(dir, stem).map(|_| ())
+}
+
+/// The figures of a `grainwave tof` folder: speed against amplitude with the fits
+/// ([`speed_amplitude`]), the speed histograms per amplitude bin ([`speed_histograms`]) and
+/// the traces ([`traces`]) of `trace_of`, or else of the first result without flags (the
+/// first result when all are flagged).
+pub fn tof_figures(
+    dir: &Path,
+    results: &[RecordResult],
+    fits: &FitSummary,
+    cfg: &TofConfig,
+    trace_of: Option<&Path>,
+) -> crate::Result<()> {
+    speed_amplitude(dir, "speed_vs_amplitude", results, fits, &cfg.fit.exclude_flags)?;
+    speed_histograms(dir, "speed_histograms", &fits.bins, &fits.amplitude_unit)?;
+    let pick = trace_of.map(Path::to_path_buf).or_else(|| {
+        results
+            .iter()
+            .find(|r| r.flags.is_empty())
+            .or_else(|| results.first())
+            .map(|r| PathBuf::from(&r.file))
+    });
+    if let Some(p) = pick {
+        let a = crate::tof::analyze_file_full(&p, cfg)?;
+        let unit = crate::read::read_record(&p, &crate::tof::read_options(cfg))?.units[0].clone();
+        traces(dir, "traces", &a, &unit)?;
+    }
+    Ok(())
 }

@@ -18,8 +18,10 @@
 use crate::batch::{Skipped, natural_cmp};
 use crate::config::TofConfig;
 use crate::error::{Result, SignalError};
+use crate::pressure::Context;
 use crate::read::Format;
 use crate::results;
+use crate::summary;
 use crate::tof::{self, RecordResult};
 use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
@@ -166,10 +168,25 @@ impl State {
             .count()
     }
 
-    /// Writes results, skipped and ledger (in that order), each atomically.
-    pub fn save(&self, out: &Path) -> Result<()> {
-        results::write(&out.join("results.csv"), &self.results)?;
-        results::write_skipped(&out.join("skipped.csv"), &self.skipped)?;
+    /// The results with pressure and phase attached from `ctx` (as they are written).
+    pub fn attached_results(&self, ctx: Option<&Context>) -> Vec<RecordResult> {
+        let mut results = self.results.clone();
+        if let Some(c) = ctx {
+            c.attach_all(&mut results);
+        }
+        results
+    }
+
+    /// Writes `results.csv` (with pressure and phase from `ctx`) and `skipped.csv`
+    /// through [`summary::write_tables`], the one writer of both.
+    pub fn save_tables(&self, out: &Path, ctx: Option<&Context>) -> Result<()> {
+        summary::write_tables(out, &self.attached_results(ctx), &self.skipped)
+    }
+
+    /// Writes results, skipped ([`State::save_tables`]) and the ledger (in that order),
+    /// each atomically.
+    pub fn save(&self, out: &Path, ctx: Option<&Context>) -> Result<()> {
+        self.save_tables(out, ctx)?;
         let lp = out.join("ledger.csv");
         grainwave_io::atomic::write_with(&lp, |w| {
             let mut c = csv::Writer::from_writer(w);
@@ -226,10 +243,12 @@ pub struct Pass {
 }
 
 /// Runs the loop until `max_records`, `timeout` or `stop()`; after every pass that changed
-/// something the state is saved and `on_pass` is called (plots, messages).
+/// something the state is saved (with pressure and phase attached from `ctx`) and `on_pass`
+/// is called (summary, plots, messages). A run without any pass still writes the tables.
 pub fn run(
     opts: &WatchOptions,
     cfg: &TofConfig,
+    ctx: Option<&Context>,
     stop: &dyn Fn() -> bool,
     on_pass: &mut dyn FnMut(&State, &Pass) -> Result<()>,
 ) -> Result<State> {
@@ -258,6 +277,7 @@ pub fn run(
     }
     let start = Instant::now();
     let mut pending: HashMap<String, Pending> = HashMap::new();
+    let mut saved = false;
     loop {
         if stop()
             || opts.timeout.is_some_and(|t| start.elapsed() >= t)
@@ -308,7 +328,8 @@ pub fn run(
         for (name, path, size, modified) in ready {
             // a long backlog is saved in steps, so an interruption loses little
             if pass.analysed.len() + pass.skipped.len() + pass.every_n >= 100 {
-                state.save(&opts.out)?;
+                state.save(&opts.out, ctx)?;
+                saved = true;
                 on_pass(&state, &pass)?;
                 pass = Pass::default();
             }
@@ -382,8 +403,12 @@ pub fn run(
         if pass.analysed.is_empty() && pass.skipped.is_empty() && pass.every_n == 0 {
             continue;
         }
-        state.save(&opts.out)?;
+        state.save(&opts.out, ctx)?;
+        saved = true;
         on_pass(&state, &pass)?;
+    }
+    if !saved {
+        state.save_tables(&opts.out, ctx)?;
     }
     Ok(state)
 }

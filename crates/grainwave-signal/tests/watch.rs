@@ -37,7 +37,7 @@ fn every_nth_across_restarts_and_no_duplicates() {
         write(i);
     }
     let mut passes = 0;
-    let s = run(&opts(tmp.path(), 2, 1.0), &cfg, &|| false, &mut |_, _| {
+    let s = run(&opts(tmp.path(), 2, 1.0), &cfg, None, &|| false, &mut |_, _| {
         passes += 1;
         Ok(())
     })
@@ -54,7 +54,10 @@ fn every_nth_across_restarts_and_no_duplicates() {
     // restart with two more: counting continues (6 is the 6th file: passed over; 7 analysed)
     write(6);
     write(7);
-    let s = run(&opts(tmp.path(), 2, 1.0), &cfg, &|| false, &mut |_, _| Ok(())).unwrap();
+    let s = run(&opts(tmp.path(), 2, 1.0), &cfg, None, &|| false, &mut |_, _| {
+        Ok(())
+    })
+    .unwrap();
     assert_eq!(s.analysed_this_run, 1);
     assert_eq!(s.results.len(), 4);
     assert!(s.results.last().unwrap().file.ends_with("w_07.npz"));
@@ -62,7 +65,10 @@ fn every_nth_across_restarts_and_no_duplicates() {
     assert_eq!(ledger.lines().count(), 8, "{ledger}");
     assert_eq!(ledger.matches(",every_n").count(), 3);
     // a third run sees nothing new
-    let s = run(&opts(tmp.path(), 2, 0.5), &cfg, &|| false, &mut |_, _| Ok(())).unwrap();
+    let s = run(&opts(tmp.path(), 2, 0.5), &cfg, None, &|| false, &mut |_, _| {
+        Ok(())
+    })
+    .unwrap();
     assert_eq!(s.analysed_this_run + s.every_this_run + s.failed_this_run, 0);
 }
 
@@ -72,6 +78,7 @@ fn missing_folder_is_an_error() {
     let e = run(
         &opts(&tmp.path().join("nope"), 1, 0.1),
         &TofConfig::default(),
+        None,
         &|| false,
         &mut |_, _| Ok(()),
     )

@@ -8,10 +8,10 @@ use grainwave_signal::config::{Polarity, TofConfig};
 use grainwave_signal::filter::FilterKind;
 use grainwave_signal::pick::PickerKind;
 use grainwave_signal::pressure::Context;
+use grainwave_signal::summary::{self, RunInfo};
 use grainwave_signal::tof::RecordResult;
-use grainwave_signal::{plots, results, watch};
+use grainwave_signal::{plots, watch};
 use indicatif::{ProgressBar, ProgressStyle};
-use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -193,163 +193,6 @@ fn config(args: &Args) -> miette::Result<(TofConfig, Option<PathBuf>)> {
     Ok((cfg, path))
 }
 
-#[derive(Serialize)]
-struct Counts {
-    files: usize,
-    analysed: usize,
-    skipped: usize,
-    selected: usize,
-    usable_for_fits: usize,
-    flagged: std::collections::BTreeMap<String, usize>,
-}
-
-#[derive(Serialize)]
-struct SpeedStats {
-    n: usize,
-    mean_m_per_s: f64,
-    median_m_per_s: f64,
-    std_m_per_s: f64,
-    min_m_per_s: f64,
-    max_m_per_s: f64,
-}
-
-#[derive(Serialize)]
-struct Summary<'a> {
-    command: &'static str,
-    mode: &'static str,
-    inputs: Vec<String>,
-    config_file: Option<String>,
-    counts: Counts,
-    amplitude_unit: String,
-    speed: Option<SpeedStats>,
-    fits: &'a FitSummary,
-    skipped: &'a [Skipped],
-    pressure: Option<serde_json::Value>,
-    config: &'a TofConfig,
-    elapsed_s: f64,
-    provenance: grainwave_io::provenance::Provenance,
-}
-
-fn speed_stats(results: &[RecordResult], exclude: &[String]) -> Option<SpeedStats> {
-    let mut v: Vec<f64> = results
-        .iter()
-        .filter(|r| r.usable(exclude))
-        .filter_map(|r| r.speed_m_per_s)
-        .collect();
-    if v.is_empty() {
-        return None;
-    }
-    v.sort_by(|a, b| a.total_cmp(b));
-    let n = v.len();
-    let mean = v.iter().sum::<f64>() / n as f64;
-    let var = if n > 1 {
-        v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64
-    } else {
-        0.0
-    };
-    Some(SpeedStats {
-        n,
-        mean_m_per_s: mean,
-        median_m_per_s: if n % 2 == 1 {
-            v[n / 2]
-        } else {
-            0.5 * (v[n / 2 - 1] + v[n / 2])
-        },
-        std_m_per_s: var.sqrt(),
-        min_m_per_s: v[0],
-        max_m_per_s: v[n - 1],
-    })
-}
-
-fn pressure_json(ctx: &Option<Context>) -> Option<serde_json::Value> {
-    let c = ctx.as_ref()?;
-    Some(serde_json::json!({
-        "channels": c.calibrated.names,
-        "unit": c.calibrated.unit,
-        "attached_channel": c.calibrated.names.get(c.attach_channel),
-        "phase_source": c.phase_source,
-        "phases": c.phases,
-    }))
-}
-
-struct Outputs<'a> {
-    dir: &'a Path,
-    results: &'a [RecordResult],
-    skipped: &'a [Skipped],
-    cfg: &'a TofConfig,
-    cfg_path: &'a Option<PathBuf>,
-    inputs: Vec<String>,
-    files: usize,
-    analysed: usize,
-    ctx: &'a Option<Context>,
-    mode: &'static str,
-    started: Instant,
-}
-
-/// Writes results.csv, skipped.csv, summary.json (and returns the fits).
-fn write_tables(o: &Outputs) -> miette::Result<FitSummary> {
-    results::write(&o.dir.join("results.csv"), o.results)?;
-    results::write_skipped(&o.dir.join("skipped.csv"), o.skipped)?;
-    let fits = batch::fit_results(o.results, o.cfg);
-    let mut flagged = std::collections::BTreeMap::new();
-    for r in o.results {
-        for f in &r.flags {
-            *flagged.entry(f.name().to_string()).or_insert(0) += 1;
-        }
-    }
-    let summary = Summary {
-        command: "tof",
-        mode: o.mode,
-        inputs: o.inputs.clone(),
-        config_file: o.cfg_path.as_ref().map(|p| p.display().to_string()),
-        counts: Counts {
-            files: o.files,
-            analysed: o.analysed,
-            skipped: o.skipped.len(),
-            selected: o.results.len(),
-            usable_for_fits: fits.n_points,
-            flagged,
-        },
-        amplitude_unit: fits.amplitude_unit.clone(),
-        speed: speed_stats(o.results, &o.cfg.fit.exclude_flags),
-        fits: &fits,
-        skipped: o.skipped,
-        pressure: pressure_json(o.ctx),
-        config: o.cfg,
-        elapsed_s: o.started.elapsed().as_secs_f64(),
-        provenance: grainwave_io::provenance::Provenance::current(),
-    };
-    grainwave_io::json::write_pretty(&o.dir.join("summary.json"), &summary)?;
-    Ok(fits)
-}
-
-/// Speed–amplitude, histograms, and the traces of one record.
-fn write_plots(
-    dir: &Path,
-    results: &[RecordResult],
-    fits: &FitSummary,
-    cfg: &TofConfig,
-    trace_of: Option<&Path>,
-) -> miette::Result<()> {
-    plots::speed_amplitude(dir, "speed_vs_amplitude", results, fits, &cfg.fit.exclude_flags)?;
-    plots::speed_histograms(dir, "speed_histograms", &fits.bins, &fits.amplitude_unit)?;
-    let pick = trace_of.map(Path::to_path_buf).or_else(|| {
-        results
-            .iter()
-            .find(|r| r.flags.is_empty())
-            .or_else(|| results.first())
-            .map(|r| PathBuf::from(&r.file))
-    });
-    if let Some(p) = pick {
-        let a = grainwave_signal::tof::analyze_file_full(&p, cfg)?;
-        let unit = grainwave_signal::read::read_record(&p, &grainwave_signal::tof::read_options(cfg))?.units
-            [0]
-        .clone();
-        plots::traces(dir, "traces", &a, &unit)?;
-    }
-    Ok(())
-}
-
 fn print_result_summary(results: &[RecordResult], skipped: &[Skipped], fits: &FitSummary, dir: &Path) {
     let flagged = results.iter().filter(|r| !r.flags.is_empty()).count();
     println!(
@@ -424,22 +267,18 @@ pub fn run(args: Args) -> miette::Result<()> {
     let results = batch::select(results, &cfg);
     let target = args.out.clone().unwrap_or_else(|| PathBuf::from("tof-results"));
     let out = OutDir::create(&target, args.overwrite)?;
-    let o = Outputs {
-        dir: out.path(),
-        results: &results,
-        skipped: &skipped,
-        cfg: &cfg,
-        cfg_path: &cfg_path,
+    let info = RunInfo {
+        mode: "batch",
         inputs: args.records.iter().map(|p| p.display().to_string()).collect(),
+        config_file: cfg_path.as_ref().map(|p| p.display().to_string()),
         files: n_files,
         analysed,
-        ctx: &ctx,
-        mode: "batch",
-        started,
     };
-    let fits = match write_tables(&o) {
+    let fits = match summary::write_folder(out.path(), &results, &skipped, &cfg, ctx.as_ref(), &info, started)
+    {
         Ok(f) => f,
         Err(e) => {
+            let e = miette::Report::new(e);
             out.fail(&format!("grainwave tof failed: {e}"))?;
             return Err(e);
         }
@@ -459,8 +298,9 @@ pub fn run(args: Args) -> miette::Result<()> {
         ));
     }
     if !args.no_plots
-        && let Err(e) = write_plots(out.path(), &results, &fits, &cfg, args.plot_record.as_deref())
+        && let Err(e) = plots::tof_figures(out.path(), &results, &fits, &cfg, args.plot_record.as_deref())
     {
+        let e = miette::Report::new(e);
         out.fail(&format!("plotting failed: {e}"))?;
         return Err(e);
     }
@@ -497,28 +337,27 @@ fn run_watch(args: &Args, cfg: TofConfig, cfg_path: Option<PathBuf>, dir: PathBu
             out.display()
         );
     }
+    let info = RunInfo {
+        mode: "watch",
+        inputs: vec![dir.display().to_string()],
+        config_file: cfg_path.as_ref().map(|p| p.display().to_string()),
+        files: 0,
+        analysed: 0,
+    };
+    // results.csv and skipped.csv are written by the watch loop (State::save); here the
+    // summary and the plots
     let write_all = |state: &watch::State, plots_now: bool| -> miette::Result<()> {
-        let mut results = state.results.clone();
-        if let Some(c) = &ctx {
-            c.attach_all(&mut results);
-        }
-        let o = Outputs {
-            dir: &out,
-            results: &results,
-            skipped: &state.skipped,
-            cfg: &cfg,
-            cfg_path: &cfg_path,
-            inputs: vec![dir.display().to_string()],
+        let results = state.attached_results(ctx.as_ref());
+        let info = RunInfo {
             files: state.results.len() + state.skipped.len(),
             analysed: state.results.len(),
-            ctx: &ctx,
-            mode: "watch",
-            started,
+            ..info.clone()
         };
-        let fits = write_tables(&o)?;
+        let fits =
+            summary::write_summary(&out, &results, &state.skipped, &cfg, ctx.as_ref(), &info, started)?;
         if plots_now && !args.no_plots && !results.is_empty() {
             let latest = results.last().map(|r| PathBuf::from(&r.file));
-            write_plots(
+            plots::tof_figures(
                 &out,
                 &results,
                 &fits,
@@ -558,7 +397,7 @@ fn run_watch(args: &Args, cfg: TofConfig, cfg_path: Option<PathBuf>, dir: PathBu
         }
         Ok(())
     };
-    let state = watch::run(&opts, &cfg, &|| false, &mut on_pass)?;
+    let state = watch::run(&opts, &cfg, ctx.as_ref(), &|| false, &mut on_pass)?;
     write_all(&state, true)?;
     if !args.quiet {
         println!(
