@@ -200,8 +200,16 @@ def pick_pair(
 ) -> tuple[dict[str, Any], dict[str, Any]]: ...
 def tof(record: Record | PathLike, config: PathLike | Mapping[str, Any] | None = None) -> dict[str, Any]: ...
 def tof_batch(
-    inputs: PathLike | Sequence[PathLike], config: PathLike | Mapping[str, Any] | None = None, progress: Progress = None
+    inputs: PathLike | Sequence[PathLike],
+    config: PathLike | Mapping[str, Any] | None = None,
+    progress: Progress = None,
+    *,
+    out: PathLike | None = None,
+    overwrite: bool = False,
+    plots: bool = True,
 ) -> dict[str, Any]: ...
+def picker_names() -> list[str]: ...
+def filter_names() -> list[str]: ...
 def fit(
     amplitude: ArrayLike1,
     speed: ArrayLike1,

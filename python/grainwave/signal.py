@@ -16,9 +16,11 @@ from ._grainwave import (
     butter,
     butterworth,
     classic_sta_lta,
+    filter_names,
     fit,
     pick,
     pick_pair,
+    picker_names,
     read_record,
     recursive_sta_lta,
     sosfilt,
@@ -29,8 +31,11 @@ from ._grainwave import (
     trigger_onset,
 )
 
-PICKERS = ("peak", "fraction", "sta_lta", "recursive_sta_lta", "aic", "xcorr")
-"""The tof pickers (``[picker] kind`` of tof.toml)."""
+PICKERS = tuple(picker_names())
+"""The tof pickers (``[picker] kind`` of tof.toml), from grainwave-signal's registry."""
+
+FILTERS = tuple(filter_names())
+"""The tof filter kinds (``[filter] kind`` of tof.toml), from grainwave-signal's registry."""
 
 FIT_MODELS = ("constant", "power_law_fixed", "power_law", "crossover")
 """The models of :func:`fit`."""
@@ -53,6 +58,9 @@ __all__ = [
     "tof_batch",
     "fit",
     "bin",
+    "picker_names",
+    "filter_names",
     "PICKERS",
+    "FILTERS",
     "FIT_MODELS",
 ]

@@ -68,3 +68,18 @@ def test_folder_without_analysable_record_fails(tmp_path):
     with pytest.raises(ValueError, match="no record could be analysed"):
         gs.tof_batch(str(data), progress=False, out=tmp_path / "out")
     assert (tmp_path / "out" / "failure.txt").exists()
+
+
+def test_pickers_and_filters_come_from_the_registry(tmp_path):
+    assert gs.PICKERS == tuple(gs.picker_names()) and "fraction" in gs.PICKERS
+    assert gs.FILTERS == ("none", "lowpass", "highpass", "bandpass")
+    data = tmp_path / "records"
+    write_records(data, n=1)
+    rec = data / "wave_001.npz"
+    # every registered name is accepted by the config parser, and a name outside is refused
+    for kind in gs.PICKERS:
+        assert gs.tof(rec, {"picker.kind": kind})["picker"] == kind
+    for kind in gs.FILTERS:
+        gs.tof(rec, {"filter.kind": kind, "filter.band_hz": [1e3, 1e5]})
+    with pytest.raises(Exception, match="kind"):
+        gs.tof(rec, {"picker.kind": "magic"})

@@ -55,7 +55,7 @@ mod _grainwave {
     };
 
     #[pymodule_export]
-    use crate::tof::{bin, fit, tof, tof_batch};
+    use crate::tof::{bin, filter_names, fit, picker_names, tof, tof_batch};
 
     #[pymodule_export]
     use crate::video::{PyVideo, open_video};

@@ -403,3 +403,21 @@ pub fn bin<'py>(
     }
     Ok(out)
 }
+
+/// picker_names() -> list[str]
+///
+/// The tof pickers (`[picker] kind` of tof.toml, `--picker`), from grainwave-signal's
+/// registry, in the order documented.
+#[pyfunction]
+pub fn picker_names() -> Vec<&'static str> {
+    grainwave_signal::pick::registry::picker_names()
+}
+
+/// filter_names() -> list[str]
+///
+/// The tof filter kinds (`[filter] kind` of tof.toml, `--filter`), from grainwave-signal's
+/// registry, in the order documented.
+#[pyfunction]
+pub fn filter_names() -> Vec<&'static str> {
+    grainwave_signal::filter::registry::filter_names()
+}

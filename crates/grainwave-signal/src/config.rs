@@ -1,11 +1,13 @@
 //! `tof.toml`: the experiment's analysis settings in one file beside its data. Every key,
 //! with unit and default, is listed in `docs/tof.md` (a test checks that list against
 //! [`accepted_keys`], so the two cannot drift). Command-line flags override the file.
+pub use crate::config_keys::{line_of_key, line_of_offset};
 use crate::error::{Result, SignalError};
 use crate::filter::{FilterKind, FilterSpec};
 use crate::fit::FitKind;
 use crate::pick::{PickerKind, PickerSpec};
 use crate::pressure::PressureConfig;
+pub use crate::time::TimeSpec;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -228,30 +230,6 @@ impl Default for FitConfig {
             bin_edges: vec![],
             confidence: 0.95,
             exclude_flags: vec!["saturated".into(), "no_arrival".into(), "negative_tof".into()],
-        }
-    }
-}
-
-/// A point in time in `[select]`: seconds since 1970 (number) or an ISO 8601 date-time
-/// (TOML date-time or string, UTC unless an offset is given).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(untagged)]
-pub enum TimeSpec {
-    /// seconds since 1970-01-01 UTC
-    Unix(f64),
-    /// a TOML date-time
-    Toml(toml::value::Datetime),
-    /// an ISO 8601 string
-    Text(String),
-}
-
-impl TimeSpec {
-    /// Seconds since 1970 UTC.
-    pub fn unix_s(&self) -> std::result::Result<f64, String> {
-        match self {
-            TimeSpec::Unix(v) => Ok(*v),
-            TimeSpec::Toml(d) => crate::time::parse_iso(&d.to_string()),
-            TimeSpec::Text(s) => crate::time::parse_iso(s),
         }
     }
 }
@@ -580,34 +558,6 @@ impl TofConfig {
         let p = dir.join("tof.toml");
         p.is_file().then_some(p)
     }
-}
-
-/// 1-based line of byte `offset` in `text`.
-pub fn line_of_offset(text: &str, offset: usize) -> usize {
-    text[..offset.min(text.len())].matches('\n').count() + 1
-}
-
-/// 1-based line where dotted `key` (e.g. `sensors.distance_m`) is set in `text`.
-pub fn line_of_key(text: &str, key: &str) -> Option<usize> {
-    let (section, leaf) = match key.rsplit_once('.') {
-        Some((s, l)) => (s, l),
-        None => ("", key),
-    };
-    let mut current = String::new();
-    for (i, line) in text.lines().enumerate() {
-        let t = line.trim();
-        if t.starts_with('[') && t.ends_with(']') {
-            current = t.trim_matches(['[', ']']).trim().to_string();
-            continue;
-        }
-        if current == section
-            && let Some(rest) = t.strip_prefix(leaf)
-            && rest.trim_start().starts_with('=')
-        {
-            return Some(i + 1);
-        }
-    }
-    None
 }
 
 /// Every dotted key the configuration accepts (read from the serde definitions, not a

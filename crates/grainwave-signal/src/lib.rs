@@ -28,6 +28,7 @@ pub mod plots;
 pub mod pressure;
 pub mod read;
 pub mod record;
+pub mod registry;
 pub mod results;
 pub mod segment;
 pub mod summary;

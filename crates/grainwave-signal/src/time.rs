@@ -1,5 +1,7 @@
 //! Absolute times: ISO 8601 / RFC 3339 text ⇄ seconds since 1970-01-01 UTC, without a
-//! date library (proleptic Gregorian calendar, no leap seconds).
+//! date library (proleptic Gregorian calendar, no leap seconds); [`TimeSpec`], a point in
+//! time as tof.toml gives it.
+use serde::{Deserialize, Serialize};
 
 /// Days since 1970-01-01 of a civil date (Howard Hinnant's algorithm).
 fn days_from_civil(y: i64, m: i64, d: i64) -> i64 {
@@ -100,6 +102,30 @@ pub fn format_iso(unix_s: f64) -> String {
         (sod / 60) % 60,
         sod % 60
     )
+}
+
+/// A point in time in `[select]`: seconds since 1970 (number) or an ISO 8601 date-time
+/// (TOML date-time or string, UTC unless an offset is given).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum TimeSpec {
+    /// seconds since 1970-01-01 UTC
+    Unix(f64),
+    /// a TOML date-time
+    Toml(toml::value::Datetime),
+    /// an ISO 8601 string
+    Text(String),
+}
+
+impl TimeSpec {
+    /// Seconds since 1970 UTC.
+    pub fn unix_s(&self) -> std::result::Result<f64, String> {
+        match self {
+            TimeSpec::Unix(v) => Ok(*v),
+            TimeSpec::Toml(d) => parse_iso(&d.to_string()),
+            TimeSpec::Text(s) => parse_iso(s),
+        }
+    }
 }
 
 #[cfg(test)]

@@ -516,6 +516,22 @@ pub fn read_options(cfg: &TofConfig) -> crate::read::ReadOptions {
     }
 }
 
+/// Attaching a pressure log to results lives here, above both modules, so that `pressure`
+/// needs nothing of `tof` (one-way: `tof` → `config` → `pressure`).
+impl crate::pressure::Context {
+    /// Fills `pressure` and `phase` of each result from its start time.
+    pub fn attach_all(&self, results: &mut [RecordResult]) {
+        let cal = (!self.calibrated.values.is_empty()).then_some(&self.calibrated);
+        for r in results.iter_mut() {
+            if let Some(t) = r.record_start_unix_s {
+                let (p, ph) = crate::pressure::attach(cal, self.attach_channel, &self.phases, t);
+                r.pressure = p.filter(|v| v.is_finite());
+                r.phase = ph;
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

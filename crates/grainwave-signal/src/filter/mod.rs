@@ -4,9 +4,10 @@
 //! - [`sos`]: second-order sections, Butterworth design, `sosfilt`, `sosfiltfilt`.
 //! - [`butterworth`]: the Butterworth [`Filter`] (zero-phase by default).
 //!
-//! A filter kind is one file implementing [`Filter`], registered in [`FilterKind`] and
-//! [`build`].
+//! A filter kind is one file implementing [`Filter`], registered in [`FilterKind`], in the
+//! table of [`registry`] (name, description) and in [`build`].
 pub mod butterworth;
+pub mod registry;
 pub mod sos;
 pub mod zpk;
 

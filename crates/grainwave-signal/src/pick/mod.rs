@@ -1,7 +1,7 @@
 //! Arrival-time pickers.
 //!
 //! Each picker is one file implementing [`Picker`] and is registered in [`PickerKind`] and
-//! [`build`]. All work on a conditioned [`Trace`] (baseline removed, filtered, polarity
+//! in the table of [`registry`] (name, description, constructor used by [`build`]). All work on a conditioned [`Trace`] (baseline removed, filtered, polarity
 //! applied so that the pulse is positive) and return a fractional sample index.
 //!
 //! | kind | file | definition |
@@ -15,13 +15,14 @@ pub mod aic;
 pub mod fraction;
 pub mod peak;
 pub mod pulse;
+pub mod registry;
 pub mod sta_lta;
 pub mod trigger;
 pub mod xcorr;
 
 pub use pulse::{Pulse, first_pulse};
 
-use crate::error::{Result, SignalError};
+use crate::error::Result;
 use std::ops::Range;
 
 /// A conditioned channel, ready for picking.
@@ -84,26 +85,25 @@ pub enum PickerKind {
 }
 
 impl PickerKind {
-    /// All kinds, in the order documented.
-    pub const ALL: [PickerKind; 6] = [
-        PickerKind::Peak,
-        PickerKind::Fraction,
-        PickerKind::StaLta,
-        PickerKind::RecursiveStaLta,
-        PickerKind::Aic,
-        PickerKind::Xcorr,
-    ];
+    /// All kinds, in the order documented (those of the [`registry`]).
+    pub const ALL: [PickerKind; registry::PICKERS.len()] = {
+        let mut all = [PickerKind::Peak; registry::PICKERS.len()];
+        let mut i = 0;
+        while i < all.len() {
+            all[i] = registry::PICKERS[i].kind;
+            i += 1;
+        }
+        all
+    };
+
+    /// All kinds, in the order documented (the [`registry`]).
+    pub fn all() -> impl Iterator<Item = PickerKind> {
+        registry::PICKERS.iter().map(|e| e.kind)
+    }
 
     /// The registry name.
     pub fn name(self) -> &'static str {
-        match self {
-            PickerKind::Peak => "peak",
-            PickerKind::Fraction => "fraction",
-            PickerKind::StaLta => "sta_lta",
-            PickerKind::RecursiveStaLta => "recursive_sta_lta",
-            PickerKind::Aic => "aic",
-            PickerKind::Xcorr => "xcorr",
-        }
+        registry::entry(self).name
     }
 }
 
@@ -130,49 +130,7 @@ pub struct PickerSpec {
     pub xcorr_min_correlation: f64,
 }
 
-fn samples(seconds: f64, dt: f64, key: &str, min: usize) -> Result<usize> {
-    let n = (seconds / dt).round();
-    if !(n.is_finite() && n >= min as f64) {
-        return Err(SignalError::invalid(
-            format!("`picker.{key}` = {seconds} s is {n} samples at dt = {dt} s; at least {min} needed"),
-            Some("lengthen the window"),
-        ));
-    }
-    Ok(n as usize)
-}
-
-/// Builds the picker for sample interval `dt_s`.
+/// Builds the picker for sample interval `dt_s` (the constructor of its [`registry`] entry).
 pub fn build(spec: &PickerSpec, dt_s: f64) -> Result<Box<dyn Picker>> {
-    Ok(match spec.kind {
-        PickerKind::Peak => Box::new(peak::PeakPicker),
-        PickerKind::Fraction => Box::new(fraction::FractionPicker {
-            fraction: spec.fraction,
-        }),
-        PickerKind::StaLta | PickerKind::RecursiveStaLta => {
-            let nsta = samples(spec.sta_s, dt_s, "sta_s", 1)?;
-            let nlta = samples(spec.lta_s, dt_s, "lta_s", 2)?;
-            if nsta >= nlta {
-                return Err(SignalError::invalid(
-                    format!(
-                        "`picker.sta_s` ({nsta} samples) must be shorter than `picker.lta_s` ({nlta} samples)"
-                    ),
-                    None,
-                ));
-            }
-            Box::new(sta_lta::StaLtaPicker {
-                recursive: spec.kind == PickerKind::RecursiveStaLta,
-                nsta,
-                nlta,
-                threshold_on: spec.threshold_on,
-                threshold_off: spec.threshold_off,
-            })
-        }
-        PickerKind::Aic => Box::new(aic::AicPicker),
-        PickerKind::Xcorr => Box::new(xcorr::XcorrPicker {
-            fraction: spec.fraction,
-            max_lag: samples(spec.xcorr_max_lag_s, dt_s, "xcorr_max_lag_s", 0)?,
-            window: samples(spec.xcorr_window_s, dt_s, "xcorr_window_s", 0)?,
-            min_correlation: spec.xcorr_min_correlation,
-        }),
-    })
+    (registry::entry(spec.kind).build)(spec, dt_s)
 }

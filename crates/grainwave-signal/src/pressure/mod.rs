@@ -10,8 +10,9 @@ pub mod picolog;
 
 pub use phases::Phase;
 
-use crate::config::{TimeSpec, line_of_key};
+use crate::config_keys::line_of_key;
 use crate::error::{Result, SignalError};
+use crate::time::TimeSpec;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -401,17 +402,5 @@ impl Context {
             attach_channel,
             phase_source: phase_source.into(),
         }))
-    }
-
-    /// Fills `pressure` and `phase` of each result from its start time.
-    pub fn attach_all(&self, results: &mut [crate::tof::RecordResult]) {
-        let cal = (!self.calibrated.values.is_empty()).then_some(&self.calibrated);
-        for r in results.iter_mut() {
-            if let Some(t) = r.record_start_unix_s {
-                let (p, ph) = attach(cal, self.attach_channel, &self.phases, t);
-                r.pressure = p.filter(|v| v.is_finite());
-                r.phase = ph;
-            }
-        }
     }
 }

@@ -7,7 +7,8 @@
 //! | `.npz` | [`numpy`]: sensor records (and PicoScope-named arrays) |
 //! | `.npy` | [`numpy`]: time + channels array |
 //!
-//! A format is one file; it is registered in [`Format`] (extension → reader).
+//! A format is one file; it is registered in [`Format`] and in the table [`FORMATS`]
+//! (extensions, description), which the extension lookup and help texts read.
 pub mod numpy;
 pub mod picoscope_csv;
 pub mod picoscope_mat;
@@ -31,20 +32,77 @@ pub enum Format {
     Npy,
 }
 
+/// One registered record format.
+#[derive(Debug, Clone, Copy)]
+pub struct FormatEntry {
+    /// the format
+    pub format: Format,
+    /// file extensions (lower case, without the dot)
+    pub extensions: &'static [&'static str],
+    /// what it is, for help texts (empty: the extension says it)
+    pub description: &'static str,
+}
+
+/// Every record format (extension → reader), in the order documented.
+pub const FORMATS: [FormatEntry; 4] = [
+    FormatEntry {
+        format: Format::PicoscopeText,
+        extensions: &["csv", "txt"],
+        description: "PicoScope text",
+    },
+    FormatEntry {
+        format: Format::PicoscopeMat,
+        extensions: &["mat"],
+        description: "PicoScope MATLAB v4",
+    },
+    FormatEntry {
+        format: Format::Npz,
+        extensions: &["npz"],
+        description: "sensor record",
+    },
+    FormatEntry {
+        format: Format::Npy,
+        extensions: &["npy"],
+        description: "",
+    },
+];
+
 impl Format {
-    /// Extensions recognised when scanning folders.
-    pub const EXTENSIONS: [&'static str; 5] = ["csv", "txt", "mat", "npz", "npy"];
+    /// Extensions recognised when scanning folders (from [`FORMATS`]).
+    pub fn extensions() -> impl Iterator<Item = &'static str> {
+        FORMATS.iter().flat_map(|e| e.extensions.iter().copied())
+    }
+
+    /// The extensions as `.csv/.txt/...` for help texts.
+    pub fn extensions_text() -> String {
+        Format::extensions()
+            .map(|e| format!(".{e}"))
+            .collect::<Vec<_>>()
+            .join("/")
+    }
+
+    /// The formats with their descriptions for help texts: `.csv/.txt (PicoScope text), ...`.
+    pub fn supported_text() -> String {
+        FORMATS
+            .iter()
+            .map(|e| {
+                let exts: Vec<String> = e.extensions.iter().map(|x| format!(".{x}")).collect();
+                match e.description {
+                    "" => exts.join("/"),
+                    d => format!("{} ({d})", exts.join("/")),
+                }
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
 
     /// The format of `path`, from its extension (case-insensitive).
     pub fn of(path: &Path) -> Option<Format> {
         let ext = path.extension()?.to_str()?.to_ascii_lowercase();
-        Some(match ext.as_str() {
-            "csv" | "txt" => Format::PicoscopeText,
-            "mat" => Format::PicoscopeMat,
-            "npz" => Format::Npz,
-            "npy" => Format::Npy,
-            _ => return None,
-        })
+        FORMATS
+            .iter()
+            .find(|e| e.extensions.contains(&ext.as_str()))
+            .map(|e| e.format)
     }
 }
 
@@ -71,7 +129,7 @@ pub fn read_record(path: &Path, opts: &ReadOptions) -> Result<SensorRecord> {
             path,
             None,
             "unknown record format",
-            "supported: .csv/.txt (PicoScope text), .mat (PicoScope MATLAB v4), .npz (sensor record), .npy",
+            format!("supported: {}", Format::supported_text()),
         )
     })?;
     let bytes = std::fs::read(path).map_err(|e| grainwave_io::IoError::read(path, e))?;
@@ -101,4 +159,26 @@ pub fn modified_unix_s(path: &Path) -> Option<f64> {
         .duration_since(std::time::UNIX_EPOCH)
         .ok()
         .map(|d| d.as_secs_f64())
+}
+
+#[cfg(test)]
+mod registry_tests {
+    use super::*;
+
+    #[test]
+    fn every_extension_maps_to_its_format_and_the_help_texts_list_them_all() {
+        for e in &FORMATS {
+            for x in e.extensions {
+                assert_eq!(
+                    Format::of(Path::new(&format!("a.{}", x.to_uppercase()))),
+                    Some(e.format)
+                );
+            }
+        }
+        assert_eq!(Format::extensions_text(), ".csv/.txt/.mat/.npz/.npy");
+        assert_eq!(
+            Format::supported_text(),
+            ".csv/.txt (PicoScope text), .mat (PicoScope MATLAB v4), .npz (sensor record), .npy"
+        );
+    }
 }

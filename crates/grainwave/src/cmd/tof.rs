@@ -5,8 +5,8 @@ use super::flags::{COMMAND_LINE, config_to_flag, flag_err as cli_err};
 use grainwave_io::outdir::OutDir;
 use grainwave_signal::batch::{self, Batch, FitSummary, Skipped};
 use grainwave_signal::config::{Polarity, TofConfig};
-use grainwave_signal::filter::FilterKind;
-use grainwave_signal::pick::PickerKind;
+use grainwave_signal::filter::registry as filter_registry;
+use grainwave_signal::pick::registry as picker_registry;
 use grainwave_signal::pressure::Context;
 use grainwave_signal::summary::{self, RunInfo};
 use grainwave_signal::tof::RecordResult;
@@ -33,8 +33,7 @@ pub struct Args {
     /// replace an existing output folder
     #[arg(long)]
     pub overwrite: bool,
-    /// picker: peak, fraction, sta_lta, recursive_sta_lta, aic, xcorr
-    #[arg(long)]
+    #[arg(long, help = format!("picker: {}", picker_registry::picker_names().join(", ")))]
     pub picker: Option<String>,
     /// fraction of the first peak for the fraction picker (e.g. 0.5, 0.2)
     #[arg(long, value_parser = crate::cmd::flags::open_fraction)]
@@ -48,8 +47,7 @@ pub struct Args {
     /// the two sensor channels, near first (e.g. A,B)
     #[arg(long, value_delimiter = ',')]
     pub channels: Option<Vec<String>>,
-    /// filter: none, lowpass, highpass, bandpass
-    #[arg(long)]
+    #[arg(long, help = format!("filter: {}", filter_registry::filter_names().join(", ")))]
     pub filter: Option<String>,
     /// filter cutoff [Hz]
     #[arg(long, value_parser = crate::cmd::flags::positive)]
@@ -124,16 +122,13 @@ fn config(args: &Args) -> miette::Result<(TofConfig, Option<PathBuf>)> {
         cfg.select.every = n;
     }
     if let Some(p) = &args.picker {
-        cfg.picker.kind = PickerKind::ALL
-            .into_iter()
-            .find(|k| k.name() == p)
-            .ok_or_else(|| {
-                cli_err(
-                    "--picker",
-                    format!("unknown picker `{p}`"),
-                    "peak, fraction, sta_lta, recursive_sta_lta, aic or xcorr",
-                )
-            })?;
+        cfg.picker.kind = picker_registry::by_name(p).ok_or_else(|| {
+            cli_err(
+                "--picker",
+                format!("unknown picker `{p}`"),
+                &picker_registry::names_text(),
+            )
+        })?;
     }
     if let Some(f) = args.fraction {
         cfg.picker.fraction = f;
@@ -148,19 +143,13 @@ fn config(args: &Args) -> miette::Result<(TofConfig, Option<PathBuf>)> {
         cfg.sensors.channels = c.clone();
     }
     if let Some(f) = &args.filter {
-        cfg.filter.kind = match f.as_str() {
-            "none" => FilterKind::None,
-            "lowpass" => FilterKind::Lowpass,
-            "highpass" => FilterKind::Highpass,
-            "bandpass" => FilterKind::Bandpass,
-            _ => {
-                return Err(cli_err(
-                    "--filter",
-                    format!("unknown filter `{f}`"),
-                    "none, lowpass, highpass or bandpass",
-                ));
-            }
-        };
+        cfg.filter.kind = filter_registry::by_name(f).ok_or_else(|| {
+            cli_err(
+                "--filter",
+                format!("unknown filter `{f}`"),
+                &filter_registry::names_text(),
+            )
+        })?;
     }
     if let Some(c) = args.cutoff_hz {
         cfg.filter.cutoff_hz = c;
@@ -240,7 +229,10 @@ pub fn run(args: Args) -> miette::Result<()> {
             .map(|p| format!("`{}`", p.display()))
             .collect();
         return Err(miette::miette!(
-            help = "give files, folders with .csv/.txt/.mat/.npz/.npy records, or glob patterns",
+            help = format!(
+                "give files, folders with {} records, or glob patterns",
+                grainwave_signal::read::Format::extensions_text()
+            ),
             "no record files found in {}",
             given.join(", ")
         ));
