@@ -25,6 +25,22 @@ impl ImageKind {
     }
 }
 
+/// A TIFF decoder reading a file.
+pub type TiffDecoder = tiff::decoder::Decoder<BufReader<std::fs::File>>;
+
+/// Opens the TIFF at `path` for decoding (pages on demand).
+pub fn tiff_decoder(path: &Path) -> Result<TiffDecoder> {
+    let f = std::fs::File::open(path).map_err(|e| VideoError::read(path, e))?;
+    tiff::decoder::Decoder::new(BufReader::new(f))
+        .map_err(|e| VideoError::image(path, format!("not a readable TIFF: {e}")))
+}
+
+/// Decodes the first page of the TIFF at `path`.
+pub fn decode_single_tiff(path: &Path, out: &mut Decoded) -> Result<()> {
+    let mut d = tiff_decoder(path)?;
+    decode_tiff_page(path, 0, &mut d, out)
+}
+
 /// Decoded pixels.
 #[derive(Debug, Default)]
 pub struct Decoded {

@@ -164,7 +164,7 @@ impl ImageSequence {
         let head = match kind {
             ImageKind::Png => decode::png_header(first)?,
             ImageKind::Tiff => {
-                super::tiff_stack::decode_single_tiff(first, &mut buf)?;
+                decode::decode_single_tiff(first, &mut buf)?;
                 (buf.width, buf.height, buf.sample.unwrap_or(SampleFormat::U8))
             }
         };
@@ -197,7 +197,7 @@ impl FrameSource for ImageSequence {
         let p = &self.files[index];
         match self.kind {
             ImageKind::Png => decode::decode_png(p, &mut self.buf)?,
-            ImageKind::Tiff => super::tiff_stack::decode_single_tiff(p, &mut self.buf)?,
+            ImageKind::Tiff => decode::decode_single_tiff(p, &mut self.buf)?,
         }
         let m = &self.meta;
         if (self.buf.width, self.buf.height, self.buf.sample) != (m.width, m.height, Some(m.sample)) {

@@ -1,27 +1,11 @@
 //! [`TiffStack`]: a multi-page TIFF, one frame per page, pages decoded on demand.
-use super::decode::{Decoded, decode_tiff_page};
+use super::decode::{Decoded, TiffDecoder as Dec, decode_tiff_page, tiff_decoder as decoder};
 use super::sequence::sequence_meta;
 use super::sidecar::{SequenceOptions, SequenceSidecar};
 use crate::error::{Result, VideoError};
 use crate::frame::{Frame, FrameData, SampleFormat};
 use crate::source::{FrameSource, VideoMeta, check_index};
-use std::fs::File;
-use std::io::BufReader;
 use std::path::Path;
-
-type Dec = tiff::decoder::Decoder<BufReader<File>>;
-
-fn decoder(path: &Path) -> Result<Dec> {
-    let f = File::open(path).map_err(|e| VideoError::read(path, e))?;
-    tiff::decoder::Decoder::new(BufReader::new(f))
-        .map_err(|e| VideoError::image(path, format!("not a readable TIFF: {e}")))
-}
-
-/// Decodes the first page of the TIFF at `path`.
-pub fn decode_single_tiff(path: &Path, out: &mut Decoded) -> Result<()> {
-    let mut d = decoder(path)?;
-    decode_tiff_page(path, 0, &mut d, out)
-}
 
 /// A multi-page TIFF movie.
 pub struct TiffStack {
