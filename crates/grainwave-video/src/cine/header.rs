@@ -112,6 +112,77 @@ pub fn image_bytes(format: PixelFormat, pixels: usize) -> Option<usize> {
 
 /// Parses and validates the header of the CINE file `b` (named `path` in errors).
 pub fn parse(b: &[u8], path: &Path) -> Result<CineHeader> {
+    let corrupt = |m: String| VideoError::corrupt(path, m);
+    let fh = file_header(b, path)?;
+    let bi = bitmap_header(b, path, fh.off_image_header)?;
+    let (setup, setup_end) = setup_block(b, path, fh.off_setup)?;
+    let mut warnings = Vec::new();
+    let real_bpp = real_bpp(&bi, &setup, &mut warnings);
+    if bi.size_image != 0 && bi.size_image as usize != bi.frame_bytes {
+        warnings.push(format!(
+            "biSizeImage {} differs from the computed image size {}",
+            bi.size_image, bi.frame_bytes
+        ));
+    }
+    // Row order (anchors §1.3): unpacked images are stored bottom-up, P10 top-down; bFlipV
+    // and a negative biHeight invert that.
+    let mut bottom_up = bi.bi_compression == BI_RGB;
+    if setup.flip_v.unwrap_or(0) != 0 {
+        bottom_up = !bottom_up;
+    }
+    if bi.height_raw < 0 {
+        bottom_up = !bottom_up;
+    }
+    if fh.image_count == 0 {
+        return Err(corrupt("ImageCount is 0: the file holds no images".into()));
+    }
+    offset_table(b, path, fh.image_count, fh.off_image_offsets, bi.frame_bytes)?;
+    let (timestamps_at, exposures_at) =
+        tagged_blocks(b, setup_end, fh.off_image_offsets, fh.image_count, &mut warnings);
+    Ok(CineHeader {
+        compression: fh.compression,
+        version: fh.version,
+        first_movie_image: fh.first_movie_image,
+        total_image_count: fh.total_image_count,
+        first_image_no: fh.first_image_no,
+        image_count: fh.image_count,
+        off_image_offsets: fh.off_image_offsets,
+        trigger_time: fh.trigger_time,
+        width: bi.width,
+        height: bi.height,
+        bit_count: bi.bit_count,
+        bi_compression: bi.bi_compression,
+        size_image: bi.size_image,
+        x_pels_per_meter: bi.x_pels_per_meter,
+        clr_important: bi.clr_important,
+        pixel_format: bi.pixel_format,
+        frame_bytes: bi.frame_bytes,
+        real_bpp,
+        bottom_up,
+        setup,
+        timestamps_at,
+        exposures_at,
+        warnings,
+    })
+}
+
+/// The fields of CINEFILEHEADER that [`parse`] uses (anchors §1.1).
+struct FileHeader {
+    compression: u16,
+    version: u16,
+    first_movie_image: i32,
+    total_image_count: u32,
+    first_image_no: i32,
+    image_count: usize,
+    off_image_header: usize,
+    off_setup: usize,
+    off_image_offsets: usize,
+    trigger_time: Time64,
+}
+
+/// CINEFILEHEADER (44 bytes at 0): the `CI` mark, the header size, version 1, compression
+/// 0 (gray) only; counts and the offsets of the other blocks.
+fn file_header(b: &[u8], path: &Path) -> Result<FileHeader> {
     let len = b.len();
     let corrupt = |m: String| VideoError::corrupt(path, m);
     if len < 2 || &b[0..2] != b"CI" {
@@ -127,17 +198,19 @@ pub fn parse(b: &[u8], path: &Path) -> Result<CineHeader> {
     let h16 = |o| le::u16_at(b, o).unwrap_or(0);
     let h32 = |o| le::u32_at(b, o).unwrap_or(0);
     let headersize = h16(2);
-    let compression = h16(4);
-    let version = h16(6);
-    let first_movie_image = le::i32_at(b, 8).unwrap_or(0);
-    let total_image_count = h32(12);
-    let first_image_no = le::i32_at(b, 16).unwrap_or(0);
-    let image_count = h32(20) as usize;
-    let off_image_header = h32(24) as usize;
-    let off_setup = h32(28) as usize;
-    let off_image_offsets = h32(32) as usize;
-    let trigger_time = Time64(le::u64_at(b, 36).unwrap_or(0));
-
+    let fh = FileHeader {
+        compression: h16(4),
+        version: h16(6),
+        first_movie_image: le::i32_at(b, 8).unwrap_or(0),
+        total_image_count: h32(12),
+        first_image_no: le::i32_at(b, 16).unwrap_or(0),
+        image_count: h32(20) as usize,
+        off_image_header: h32(24) as usize,
+        off_setup: h32(28) as usize,
+        off_image_offsets: h32(32) as usize,
+        trigger_time: Time64(le::u64_at(b, 36).unwrap_or(0)),
+    };
+    let version = fh.version;
     if (headersize as usize) < FILE_HEADER_LEN {
         return Err(corrupt(format!(
             "CINEFILEHEADER Headersize is {headersize}; it must be at least 44"
@@ -152,7 +225,7 @@ pub fn parse(b: &[u8], path: &Path) -> Result<CineHeader> {
             "re-save the movie as .cine from a current PCC",
         ));
     }
-    match compression {
+    match fh.compression {
         0 => {}
         1 => {
             return Err(unsupported(
@@ -174,8 +247,29 @@ pub fn parse(b: &[u8], path: &Path) -> Result<CineHeader> {
             )));
         }
     }
+    Ok(fh)
+}
 
-    // BITMAPINFOHEADER
+/// The fields of BITMAPINFOHEADER that [`parse`] uses, validated, with the pixel format and
+/// the size of one image (anchors §1.2).
+struct Bitmap {
+    height_raw: i32,
+    width: usize,
+    height: usize,
+    bit_count: u16,
+    bi_compression: u32,
+    size_image: u32,
+    x_pels_per_meter: i32,
+    clr_important: u32,
+    pixel_format: PixelFormat,
+    frame_bytes: usize,
+}
+
+/// BITMAPINFOHEADER (40 bytes at OffImageHeader): size, monochrome 8/16-bit, unpacked or
+/// 10/12-bit packed, dimensions within [`MAX_DIM`].
+fn bitmap_header(b: &[u8], path: &Path, off_image_header: usize) -> Result<Bitmap> {
+    let len = b.len();
+    let corrupt = |m: String| VideoError::corrupt(path, m);
     let bi_end = need(
         path,
         len,
@@ -239,8 +333,26 @@ pub fn parse(b: &[u8], path: &Path) -> Result<CineHeader> {
     let pixels = width * height; // ≤ 2^32, no overflow on 64-bit
     let frame_bytes =
         image_bytes(pixel_format, pixels).ok_or_else(|| corrupt("image size overflows".into()))?;
+    Ok(Bitmap {
+        height_raw,
+        width,
+        height,
+        bit_count,
+        bi_compression,
+        size_image,
+        x_pels_per_meter,
+        clr_important,
+        pixel_format,
+        frame_bytes,
+    })
+}
 
-    // SETUP
+/// SETUP (at OffSetup): the `ST` mark, its length, monochrome only (no colour, no CFA).
+/// Returns the setup and the offset just past it (where the tagged blocks start).
+fn setup_block(b: &[u8], path: &Path, off_setup: usize) -> Result<(Setup, usize)> {
+    let len = b.len();
+    let corrupt = |m: String| VideoError::corrupt(path, m);
+    let h16 = |o| le::u16_at(b, o).unwrap_or(0);
     need(
         path,
         len,
@@ -285,15 +397,20 @@ pub fn parse(b: &[u8], path: &Path) -> Result<CineHeader> {
             "record with a monochrome camera, or export grayscale frames from PCC as a TIFF/PNG sequence",
         ));
     }
+    Ok((setup, setup_end))
+}
 
-    let mut warnings = Vec::new();
-    let container_bits = match pixel_format {
+/// Significant bits per pixel: SETUP RealBPP when within the container, else
+/// biClrImportant = 2^RealBPP, else the container's bits.
+fn real_bpp(bi: &Bitmap, setup: &Setup, warnings: &mut Vec<String>) -> u32 {
+    let clr_important = bi.clr_important;
+    let container_bits = match bi.pixel_format {
         PixelFormat::Mono8 => 8,
         PixelFormat::Mono16 => 16,
         PixelFormat::Packed10 => 10,
         PixelFormat::Packed12 => 12,
     };
-    let real_bpp = match setup.real_bpp {
+    match setup.real_bpp {
         Some(r) if r >= 1 && r <= container_bits => r,
         Some(r) => {
             warnings.push(format!(
@@ -312,26 +429,20 @@ pub fn parse(b: &[u8], path: &Path) -> Result<CineHeader> {
                 container_bits
             }
         }
-    };
-    if size_image != 0 && size_image as usize != frame_bytes {
-        warnings.push(format!(
-            "biSizeImage {size_image} differs from the computed image size {frame_bytes}"
-        ));
     }
-    // Row order (anchors §1.3): unpacked images are stored bottom-up, P10 top-down; bFlipV
-    // and a negative biHeight invert that.
-    let mut bottom_up = bi_compression == BI_RGB;
-    if setup.flip_v.unwrap_or(0) != 0 {
-        bottom_up = !bottom_up;
-    }
-    if height_raw < 0 {
-        bottom_up = !bottom_up;
-    }
+}
 
-    // Image count and offset table
-    if image_count == 0 {
-        return Err(corrupt("ImageCount is 0: the file holds no images".into()));
-    }
+/// The image offset table (8 bytes per image at OffImageOffsets): the images fit in the
+/// file, and every offset leaves room for its 8-byte header and image.
+fn offset_table(
+    b: &[u8],
+    path: &Path,
+    image_count: usize,
+    off_image_offsets: usize,
+    frame_bytes: usize,
+) -> Result<()> {
+    let len = b.len();
+    let corrupt = |m: String| VideoError::corrupt(path, m);
     let min_images = image_count
         .checked_mul(frame_bytes.saturating_add(8))
         .ok_or_else(|| corrupt(format!("ImageCount {image_count} is absurd")))?;
@@ -361,8 +472,21 @@ pub fn parse(b: &[u8], path: &Path) -> Result<CineHeader> {
         }
     }
     let _ = table_end;
+    Ok(())
+}
 
-    // Tagged blocks between SETUP and the offset table
+/// Tagged blocks between SETUP and the offset table (anchors §1.5): the offsets of the
+/// per-image timestamps (1002) and exposures (1003) when they cover every image.
+fn tagged_blocks(
+    b: &[u8],
+    setup_end: usize,
+    off_image_offsets: usize,
+    image_count: usize,
+    warnings: &mut Vec<String>,
+) -> (Option<usize>, Option<usize>) {
+    let len = b.len();
+    let h16 = |o| le::u16_at(b, o).unwrap_or(0);
+    let h32 = |o| le::u32_at(b, o).unwrap_or(0);
     let mut timestamps_at = None;
     let mut exposures_at = None;
     let mut pos = setup_end;
@@ -409,32 +533,7 @@ pub fn parse(b: &[u8], path: &Path) -> Result<CineHeader> {
         }
         pos = end;
     }
-
-    Ok(CineHeader {
-        compression,
-        version,
-        first_movie_image,
-        total_image_count,
-        first_image_no,
-        image_count,
-        off_image_offsets,
-        trigger_time,
-        width,
-        height,
-        bit_count,
-        bi_compression,
-        size_image,
-        x_pels_per_meter,
-        clr_important,
-        pixel_format,
-        frame_bytes,
-        real_bpp,
-        bottom_up,
-        setup,
-        timestamps_at,
-        exposures_at,
-        warnings,
-    })
+    (timestamps_at, exposures_at)
 }
 
 impl CineHeader {
