@@ -20,6 +20,7 @@
 pub mod batch;
 pub mod config;
 mod config_keys;
+mod config_validate;
 pub mod error;
 pub mod filter;
 pub mod fit;
