@@ -4,9 +4,11 @@
 //! error of `y_i`). The parameter covariance is `(XᵀWX)⁻¹`, scaled by the reduced χ² as SciPy's
 //! `curve_fit` does by default (`absolute_sigma=False`); `se(A) = A·se(ln A)`.
 //!
-//! This is the crate's own fit, kept behind [`fit_power_law`] so it can be switched to the
-//! shared fits of `grainwave-signal` once those exist.
+//! The regression is the shared one of `grainwave-signal`
+//! ([`grainwave_signal::fit::power_law::loglog_weighted`]); this file checks the input and
+//! turns relative errors into weights.
 use crate::error::{Result, VideoError};
+use grainwave_signal::fit::power_law::loglog_weighted;
 use serde::Serialize;
 
 /// A fitted power law `y = prefactor · x^exponent`.
@@ -60,33 +62,19 @@ pub fn fit_power_law(x: &[f64], y: &[f64], y_sigma: Option<&[f64]>) -> Result<Po
         let w: Vec<f64> = (0..n).map(|i| (y[i] / s[i]).powi(2)).collect();
         w.iter().all(|v| v.is_finite() && *v > 0.0).then_some(w)
     });
-    let w = weights.clone().unwrap_or_else(|| vec![1.0; n]);
-    let lx: Vec<f64> = x.iter().map(|v| v.ln()).collect();
-    let ly: Vec<f64> = y.iter().map(|v| v.ln()).collect();
-    let sw: f64 = w.iter().sum();
-    let mx = w.iter().zip(&lx).map(|(a, b)| a * b).sum::<f64>() / sw;
-    let my = w.iter().zip(&ly).map(|(a, b)| a * b).sum::<f64>() / sw;
-    let sxx: f64 = (0..n).map(|i| w[i] * (lx[i] - mx).powi(2)).sum();
-    if sxx <= 0.0 || !sxx.is_finite() {
+    let f = loglog_weighted(x, y, weights.as_deref());
+    if f.sxx <= 0.0 || !f.sxx.is_finite() {
         return Err(VideoError::invalid(
             "power-law fit needs at least two distinct x values",
         ));
     }
-    let sxy: f64 = (0..n).map(|i| w[i] * (lx[i] - mx) * (ly[i] - my)).sum();
-    let b = sxy / sxx;
-    let a = my - b * mx;
-    let chi2: f64 = (0..n).map(|i| w[i] * (ly[i] - a - b * lx[i]).powi(2)).sum();
-    let dof = n as f64 - 2.0;
-    let red = if n > 2 { chi2 / dof } else { 0.0 };
-    // (XᵀWX)⁻¹ for the centred design: var(b) = 1/sxx, var(a) = 1/sw + mx²/sxx
-    let (var_b, var_a) = (red / sxx, red * (1.0 / sw + mx * mx / sxx));
-    let prefactor = a.exp();
+    let prefactor = f.prefactor();
     Ok(PowerLawFit {
-        exponent: b,
-        exponent_se: var_b.sqrt(),
+        exponent: f.exponent,
+        exponent_se: f.var_exponent.sqrt(),
         prefactor,
-        prefactor_se: prefactor * var_a.sqrt(),
-        reduced_chi2: if weights.is_some() { red } else { 1.0 },
+        prefactor_se: prefactor * f.var_ln_prefactor.sqrt(),
+        reduced_chi2: if weights.is_some() { f.reduced_chi2 } else { 1.0 },
         n,
         weighted: weights.is_some(),
     })
