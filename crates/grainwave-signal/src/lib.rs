@@ -10,6 +10,8 @@
 //! - [`batch`]: inputs, parallel analysis of many files, selection, fits of a set.
 //! - [`config`]: the `tof.toml` settings, every key documented in `docs/tof.md`.
 //! - [`results`]: `results.csv` and `skipped.csv`.
+//! - [`summary`]: `summary.json` of `grainwave tof` (counts, speed statistics, fits) and
+//!   the writer of a result folder's tables.
 //! - [`synth`]: synthetic two-pulse records with a known delay.
 //! - [`plots`]: the figures (traces with picks, speed vs amplitude, histograms, pressure).
 //! - [`pressure`]: PicoLog logs, calibration, flight phases.
@@ -18,6 +20,7 @@
 pub mod batch;
 pub mod config;
 mod config_keys;
+mod config_validate;
 pub mod error;
 pub mod filter;
 pub mod fit;
@@ -26,8 +29,10 @@ pub mod plots;
 pub mod pressure;
 pub mod read;
 pub mod record;
+pub mod registry;
 pub mod results;
 pub mod segment;
+pub mod summary;
 pub mod synth;
 pub mod time;
 pub mod tof;
