@@ -58,7 +58,7 @@ pub const MAX_CHAIN_STEPS: f64 = 2e9;
 /// Resolves the automatic settings and checks the step.
 pub fn plan(loaded: &Loaded, opts: &Options) -> Result<Plan, RunError> {
     let s = &loaded.scenario;
-    let spec = crate::scenario::chain::to_chain_spec(loaded)?;
+    let spec = loaded.chain_spec()?;
     let integrator = match s.simulation.integrator {
         IntegratorName::VelocityVerlet => Integrator::VelocityVerlet,
         IntegratorName::Euler => Integrator::Euler,

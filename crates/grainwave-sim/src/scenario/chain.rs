@@ -67,6 +67,7 @@ fn list_len_check<T: Clone>(
 
 /// Builds the engine's chain description, checking every key.
 pub fn to_chain_spec(l: &Loaded) -> Result<ChainSpec, ScenarioError> {
+    super::built::count_build();
     let s = &l.scenario;
     let c = s
         .chain

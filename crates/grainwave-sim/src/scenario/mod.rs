@@ -4,6 +4,7 @@
 //! [`load`] reads a file, applies overrides, deserialises into [`Scenario`] and validates it
 //! as a whole. [`Scenario::to_toml`] writes the resolved scenario (every default filled in).
 
+pub mod built;
 pub mod chain;
 pub mod contact;
 pub mod error;
@@ -40,6 +41,8 @@ pub struct Loaded {
     pub overrides: Vec<Override>,
     /// notes for the console (e.g. "--set piston.velocity replaced [striker]")
     pub notes: Vec<String>,
+    /// the chain spec or packing [`validate`] built, for the run to take ([`built`])
+    pub built: built::BuildCache,
 }
 
 impl Loaded {
@@ -131,6 +134,7 @@ pub fn load_str(name: &str, text: &str, sets: &[String]) -> Result<Loaded, Scena
         text: text.to_string(),
         overrides,
         notes,
+        built: Default::default(),
     };
     validate(&loaded)?;
     Ok(loaded)
@@ -268,6 +272,7 @@ fn validate_chain(l: &Loaded) -> Result<(), ScenarioError> {
             ));
         }
     }
+    l.built.keep(&l.base_dir(), spec);
     Ok(())
 }
 
@@ -296,8 +301,8 @@ fn validate_packing(l: &Loaded) -> Result<(), ScenarioError> {
     }
     let base = l.base_dir();
     match s.simulation.dimension {
-        2 => packing::to_packing::<2>(l, &base).map(|_| ()),
-        _ => packing::to_packing::<3>(l, &base).map(|_| ()),
+        2 => packing::to_packing::<2>(l, &base).map(|p| l.built.keep(&base, p)),
+        _ => packing::to_packing::<3>(l, &base).map(|p| l.built.keep(&base, p)),
     }
 }
 

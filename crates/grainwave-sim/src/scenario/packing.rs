@@ -113,6 +113,7 @@ fn parse_face<const D: usize>(l: &Loaded, key: &str, f: &str) -> Result<(usize, 
 
 /// Builds the packing of a `dimension = D` scenario; `base_dir` resolves relative files.
 pub fn to_packing<const D: usize>(l: &Loaded, base_dir: &Path) -> Result<PackingSetup<D>, ScenarioError> {
+    super::built::count_build();
     let s = &l.scenario;
     let mut b = SystemBuilder::<D>::new();
     if s.species.is_empty() {

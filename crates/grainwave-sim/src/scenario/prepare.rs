@@ -543,7 +543,7 @@ pub fn prepared_packing<const D: usize>(
     l: &Loaded,
     base_dir: &std::path::Path,
 ) -> Result<(PackingSetup<D>, Option<PrepareReport>), ScenarioError> {
-    let setup = super::packing::to_packing::<D>(l, base_dir)?;
+    let setup = l.packing::<D>(base_dir)?;
     let has_steps = l.scenario.prepare.as_ref().is_some_and(|p| !p.steps.is_empty());
     if !has_steps {
         return Ok((setup, None));

@@ -8,7 +8,7 @@ use grainwave_dem::prepare::stats;
 use grainwave_io::outdir::OutDir;
 use grainwave_io::provenance::Provenance;
 use grainwave_io::state::{self, Format};
-use grainwave_sim::scenario::{self, Loaded, packing, prepare};
+use grainwave_sim::scenario::{self, Loaded, prepare};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -79,7 +79,7 @@ fn report_dir(args: &Args) -> PathBuf {
 
 fn prepare_d<const D: usize>(args: &Args, loaded: &Loaded) -> miette::Result<()> {
     let started = Instant::now();
-    let setup = packing::to_packing::<D>(loaded, &loaded.base_dir())?;
+    let setup = loaded.packing::<D>(&loaded.base_dir())?;
     let out = OutDir::create(&report_dir(args), args.overwrite)?;
     let bar = if args.quiet {
         ProgressBar::hidden()
