@@ -6,6 +6,9 @@
 #
 # Environment: PACKING_DIR (default: ../shared/bench/packing from the repository root),
 # GRAINWAVE (the binary; default: target/release/grainwave, built if missing),
+# GRAINWAVE_BEFORE (optional: a second grainwave binary, e.g. built from an earlier commit;
+# each repetition then also runs it, interleaved, on the packing and on `grainwave bench
+# chain`, and the tables compare the two),
 # RESULTS (a file to which the table is also written).
 #
 # Prints one line per run, then a table: code, threads, median particle-steps/s (min–max),
@@ -53,19 +56,32 @@ RAW=$TMP/raw # code threads particle_steps_per_s kinetic_energy_J per_cpu_second
 
 json_num() { sed -n "s/^ *\"$1\": *\([-0-9.eE+]*\),\{0,1\}$/\1/p" "$2" | head -1; }
 
-run_grainwave() { # threads rep
-    local out=$TMP/gw-$1-$2.json
-    "$GW" bench packing "$DIR/packing.csv" --steps "$STEPS" --threads "$1" --json >"$out" ||
-        die "grainwave failed (threads $1)"
+GWB=${GRAINWAVE_BEFORE:-}
+[ -z "$GWB" ] || [ -x "$GWB" ] || die "GRAINWAVE_BEFORE=$GWB is not an executable"
+
+run_grainwave() { # threads rep [label binary]
+    local code=${3:-grainwave} bin=${4:-$GW}
+    local out=$TMP/$code-$1-$2.json
+    "$bin" bench packing "$DIR/packing.csv" --steps "$STEPS" --threads "$1" --json >"$out" ||
+        die "$code failed (threads $1)"
     local pss ke err rb cpu
     pss=$(json_num particle_steps_per_second "$out")
     ke=$(json_num kinetic_energy_j "$out")
     err=$(json_num relative_energy_error "$out")
     rb=$(json_num neighbor_rebuilds "$out")
     cpu=$(json_num particle_steps_per_cpu_second_per_thread "$out")
-    echo "grainwave $1 $pss $ke ${cpu:-nan}" >>"$RAW"
-    printf '  grainwave  threads %d  rep %d: %.4g particle-steps/s, KE %.10g J, energy error %.2g, %d rebuilds\n' \
-        "$1" "$2" "$pss" "$ke" "$err" "$rb" >&2
+    echo "$code $1 $pss $ke ${cpu:-nan}" >>"$RAW"
+    printf '  %-10s threads %d  rep %d: %.4g particle-steps/s, KE %.10g J, energy error %.2g, %d rebuilds\n' \
+        "$code" "$1" "$2" "$pss" "$ke" "$err" "$rb" >&2
+}
+
+run_chain() { # rep label binary: `grainwave bench chain` (100 beads, measured every step)
+    local out=$TMP/chain-$2-$1.json
+    "$3" bench chain --repeat 1 --json >"$out" || die "$2 bench chain failed"
+    local pss
+    pss=$(json_num particle_steps_per_second "$out")
+    echo "chain-$2 1 $pss 0 nan" >>"$RAW"
+    printf '  %-10s chain      rep %d: %.4g particle-steps/s\n' "$2" "$1" "$pss" >&2
 }
 
 run_lammps() { # ranks rep
@@ -97,8 +113,13 @@ echo "  $(lmp -h 2>/dev/null | grep -m1 'Large-scale' | sed 's/^ *//')" >&2
 for rep in $(seq 1 "$REPS"); do
     for t in "${THREADS[@]}"; do
         run_grainwave "$t" "$rep"
+        [ -z "$GWB" ] || run_grainwave "$t" "$rep" grainwave-before "$GWB"
         run_lammps "$t" "$rep"
     done
+    if [ -n "$GWB" ]; then
+        run_chain "$rep" grainwave "$GW"
+        run_chain "$rep" grainwave-before "$GWB"
+    fi
 done
 
 stat() { # code threads column → "median min max"
@@ -131,7 +152,23 @@ last_ke() { awk -v c="$1" -v t="$2" '$1 == c && $2 == t {k = $4} END {print k}' 
             printf "| LAMMPS | %d | %.3g | %.3g–%.3g | 1 | %s | %.3g | 1 | %s |\n", t, lm, lmin, lmax, ls, lc, lke
             printf "| grainwave | %d | %.3g | %.3g–%.3g | **%.2f×** | %s | %.3g | %s | %.8g |\n", t, gm, gmin, gmax, gm / lm, gs, gc, cr, gke
         }'
+        if [ -n "$GWB" ]; then
+            read -r bm bmin bmax < <(stat grainwave-before "$t" 3)
+            awk -v t="$t" -v bm="$bm" -v bmin="$bmin" -v bmax="$bmax" -v lm="$lm" -v gm="$gm" \
+                -v bke="$(last_ke grainwave-before "$t")" 'BEGIN {
+                printf "| grainwave (before) | %d | %.3g | %.3g–%.3g | %.2f× | after/before %.3f | – | – | %.8g |\n", t, bm, bmin, bmax, bm / lm, gm / bm, bke
+            }'
+        fi
     done
+    if [ -n "$GWB" ]; then
+        read -r cm cmin cmax < <(stat chain-grainwave 1 3)
+        read -r bm bmin bmax < <(stat chain-grainwave-before 1 3)
+        echo
+        echo "| grainwave bench chain (100 beads, 60000 steps) | particle-steps/s (median of $REPS) | min–max |"
+        echo "|---|---|---|"
+        printf '| after | %.3g | %.3g–%.3g |\n| before | %.3g | %.3g–%.3g |\n| after/before | %.3f | |\n' \
+            "$cm" "$cmin" "$cmax" "$bm" "$bmin" "$bmax" "$(awk -v a="$cm" -v b="$bm" 'BEGIN {print a / b}')"
+    fi
     echo
     echo "uptime: $(uptime)"
 } | tee ${RESULTS:+"$RESULTS"}

@@ -10,7 +10,7 @@
 //! Conventions: SI units; walls are planes given by a point and an *outward* unit normal
 //! (thesis Appendix D: a point `P` is inside when `(A − P)·n > 0`); overlap
 //! `δ = (R_i + R_j) − |r_i − r_j|`; contact forces are compressive only.
-
+#![warn(missing_docs)]
 // Component loops `for c in 0..D` index several arrays at once; `!(x > 0.0)` is the
 // deliberate NaN-rejecting form of range checks.
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]

@@ -7,7 +7,7 @@
 //! - [`json`]: atomic pretty JSON.
 //! - [`benchfile`]: the benchmark packing format (spheres in a cube), as in `../shared/bench/packing/`.
 //! - [`state`]: particle state files (CSV, `.npz`, LAMMPS data), read and written.
-
+#![warn(missing_docs)]
 // `!(x > 0.0)` is the deliberate NaN-rejecting form of range checks.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 // Errors carry the file text for their snippet; they are cold and boxing them buys nothing.

@@ -11,6 +11,7 @@
 //! - [`plots`]: figures (stress maps, G² calibration, inversion fit, movie traces).
 //!
 //! Conventions: SI units, tension positive, angles counter-clockwise from +x, y up.
+#![warn(missing_docs)]
 
 pub mod brazil;
 pub mod contact;

@@ -11,6 +11,7 @@
 //!
 //! Long work runs without the GIL (`Python::detach`) and checks for Ctrl-C between
 //! reports. Panics never cross into the interpreter: they become `RuntimeError`.
+#![warn(missing_docs)]
 // pyo3's generated code for fallible methods trips this lint
 #![allow(clippy::useless_conversion)]
 // library errors carry the scenario text for their snippets; they are cold

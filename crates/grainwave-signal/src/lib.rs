@@ -17,6 +17,7 @@
 //! - [`pressure`]: PicoLog logs, calibration, flight phases.
 //! - [`segment`]: cutting continuous recordings into triggered records.
 //! - [`watch`]: the live `--watch` loop (ledger, complete-file detection).
+#![warn(missing_docs)]
 pub mod batch;
 pub mod config;
 mod config_keys;

@@ -13,7 +13,7 @@
 //! - [`spacetime`]: space–time maps and their 2-D Fourier transform (dispersion maps).
 //!
 //! The CLI (`grainwave`) and the Python bindings (`grainwave-py`) both call this crate.
-
+#![warn(missing_docs)]
 // Errors carry the scenario text for their snippet; they are cold. `!(x > 0.0)` rejects NaN.
 #![allow(clippy::result_large_err, clippy::neg_cmp_op_on_partial_ord)]
 

@@ -104,7 +104,7 @@ fn assert_rows(t: &StateTable, ids: &[u64], pos: &[[f64; 2]], vel: &[[f64; 2]], 
 
 /// Writes the state of `sys` in every format, reads each back and checks the rows.
 fn assert_every_format(sys: &System<2>, dir: &Path, ids: &[u64], pos: &[[f64; 2]], vel: &[[f64; 2]]) {
-    let table = state::system::table(sys);
+    let table = grainwave_sim::system_state::table(sys);
     assert_rows(&table, ids, pos, vel, "table");
     for ext in ["csv", "npz", "data"] {
         let p = dir.join(format!("written.{ext}"));
@@ -112,7 +112,7 @@ fn assert_every_format(sys: &System<2>, dir: &Path, ids: &[u64], pos: &[[f64; 2]
         let back = state::read(&p, 2).unwrap();
         assert_rows(&back, ids, pos, vel, ext);
         // and once more through a system
-        let again = state::system::table(&system_from(&p));
+        let again = grainwave_sim::system_state::table(&system_from(&p));
         assert_rows(&again, ids, pos, vel, &format!("{ext} → system"));
     }
 }
@@ -125,7 +125,7 @@ fn lammps_atom_ids_30_10_20_survive_a_system() {
     std::fs::write(&file, data).unwrap();
     let sys = system_from(&file);
     let out = tmp.path().join("out.data");
-    state::write(&out, &state::system::table(&sys)).unwrap();
+    state::write(&out, &grainwave_sim::system_state::table(&sys)).unwrap();
     let text = std::fs::read_to_string(&out).unwrap();
     let section = |name: &str| -> Vec<Vec<String>> {
         let start = text.find(&format!("\n{name}")).unwrap();
@@ -221,12 +221,12 @@ fn shuffled_ids_of_a_hilbert_ordered_system_survive_every_format_and_a_checkpoin
     std::fs::write(&plain, csv_text(&pos, &vel, None)).unwrap();
     let mut resumed = system_from(&plain);
     assert_eq!(
-        state::system::table(&resumed).id,
+        grainwave_sim::system_state::table(&resumed).id,
         (0..n as u64).collect::<Vec<_>>()
     );
     resumed.restore(&back.checkpoint).unwrap();
     assert_rows(
-        &state::system::table(&resumed),
+        &grainwave_sim::system_state::table(&resumed),
         &ids,
         &pos,
         &vel,
@@ -238,7 +238,7 @@ fn shuffled_ids_of_a_hilbert_ordered_system_survive_every_format_and_a_checkpoin
     let mut resumed = system_from(&file);
     resumed.restore(&old).unwrap();
     assert_rows(
-        &state::system::table(&resumed),
+        &grainwave_sim::system_state::table(&resumed),
         &ids,
         &pos,
         &vel,
@@ -316,5 +316,5 @@ fn bad_ids_name_the_file_and_the_line() {
     let mut b = to_packing::<2>(&l, Path::new(".")).unwrap().builder;
     b.dt(1e-8);
     let sys = b.build().unwrap();
-    assert_eq!(state::system::table(&sys).id, [4, 8, 1, 9, 2]);
+    assert_eq!(grainwave_sim::system_state::table(&sys).id, [4, 8, 1, 9, 2]);
 }

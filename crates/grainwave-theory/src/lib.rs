@@ -50,7 +50,7 @@
 //! assert!((restitution::restitution_of_hertz(alpha)? - 0.5).abs() < 1e-9);
 //! # Ok::<(), TheoryError>(())
 //! ```
-
+#![warn(missing_docs)]
 // units are written `[m]`, `[N]`, … in doc comments (docs/developing.md), not links
 #![allow(rustdoc::broken_intra_doc_links)]
 

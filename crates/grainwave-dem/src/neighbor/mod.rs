@@ -298,7 +298,6 @@ impl<const D: usize> NeighborList<D> {
         &self.dense
     }
 
-    /// An empty list with the given skin [m].
     /// Particle positions at the last build [m] (what the skin check measures from).
     pub(crate) fn reference_positions(&self) -> &[Vec<f64>; D] {
         &self.ref_pos
@@ -309,6 +308,7 @@ impl<const D: usize> NeighborList<D> {
         &self.ref_wall
     }
 
+    /// An empty list with the given skin [m].
     pub fn new(skin: f64) -> Self {
         NeighborList {
             pairs: PairList::default(),

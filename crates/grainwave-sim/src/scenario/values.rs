@@ -111,7 +111,7 @@ macro_rules! named_choice {
     ($(#[$m:meta])* $name:ident { $($(#[$vm:meta])* $var:ident => $s:literal),+ $(,)? }) => {
         $(#[$m])*
         #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-        pub enum $name { $($(#[$vm])* $var),+ }
+        pub enum $name { $($(#[$vm])* #[doc = concat!("`\"", $s, "\"`")] $var),+ }
         impl $name {
             /// All accepted names.
             pub const NAMES: &'static [&'static str] = &[$($s),+];
