@@ -8,6 +8,7 @@ use grainwave_io::outdir::OutDir;
 use grainwave_sim::RunError;
 use grainwave_sim::chain::{self, Options, summary::Summary};
 use grainwave_sim::packing::{self, summary::PackingSummary};
+use grainwave_sim::run::Plan;
 use grainwave_sim::scenario::Loaded;
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
@@ -43,18 +44,15 @@ pub fn execute(
     out: Option<PathBuf>,
     overwrite: bool,
 ) -> PyResult<PyRun> {
-    match loaded.scenario.simulation.dimension {
-        1 => execute_chain(py, &loaded, opts, progress, out, overwrite),
-        2 => execute_packing::<2>(py, &loaded, opts, progress, out, overwrite, |o, s| {
+    let plan = guard(|| Plan::new(&loaded, &opts).map_err(errors::run))?;
+    match plan {
+        Plan::Chain(plan) => execute_chain(py, &loaded, *plan, progress, out, overwrite),
+        Plan::Packing2(plan) => execute_packing::<2>(py, &loaded, *plan, progress, out, overwrite, |o, s| {
             Kind::P2(Box::new(o), Box::new(s))
         }),
-        3 => execute_packing::<3>(py, &loaded, opts, progress, out, overwrite, |o, s| {
+        Plan::Packing3(plan) => execute_packing::<3>(py, &loaded, *plan, progress, out, overwrite, |o, s| {
             Kind::P3(Box::new(o), Box::new(s))
         }),
-        n => Err(errors::scenario_key(
-            "simulation.dimension",
-            format!("{n}; it must be 1 (chains), 2 or 3"),
-        )),
     }
 }
 
@@ -78,12 +76,11 @@ fn failed(e: RunError, rep: &mut Reporter, outdir: Option<OutDir>, name: &str) -
 fn execute_chain(
     py: Python<'_>,
     loaded: &Loaded,
-    opts: Options,
+    plan: chain::Plan,
     progress: Option<&Bound<'_, PyAny>>,
     out: Option<PathBuf>,
     overwrite: bool,
 ) -> PyResult<PyRun> {
-    let plan = guard(|| chain::plan(loaded, &opts).map_err(errors::run))?;
     let mut rep = Reporter::new(py, progress, plan.steps, "steps")?;
     let outdir = out
         .as_ref()
@@ -111,13 +108,12 @@ fn execute_chain(
 fn execute_packing<const D: usize>(
     py: Python<'_>,
     loaded: &Loaded,
-    opts: Options,
+    plan: packing::Plan<D>,
     progress: Option<&Bound<'_, PyAny>>,
     out: Option<PathBuf>,
     overwrite: bool,
     wrap: impl FnOnce(packing::Outcome<D>, PackingSummary) -> Kind,
 ) -> PyResult<PyRun> {
-    let plan = guard(|| packing::plan::<D>(loaded, &opts).map_err(errors::run))?;
     let mut rep = Reporter::new(py, progress, plan.steps, "steps")?;
     let outdir = out
         .as_ref()

@@ -3,8 +3,9 @@
 use crate::convert::{self, py_to_toml, toml_to_py};
 use crate::errors::{self, guard};
 use crate::run::PyRun;
-use grainwave_sim::chain::{self, Options};
+use grainwave_sim::chain::Options;
 use grainwave_sim::packing;
+use grainwave_sim::run::Plan;
 use grainwave_sim::scenario::{self, Loaded};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
@@ -290,9 +291,8 @@ impl PyScenario {
         let opts = Options { force };
         let d = PyDict::new(py);
         guard(|| {
-            match loaded.scenario.simulation.dimension {
-                1 => {
-                    let p = chain::plan(&loaded, &opts).map_err(errors::run)?;
+            match Plan::new(&loaded, &opts).map_err(errors::run)? {
+                Plan::Chain(p) => {
                     d.set_item("dimension", 1)?;
                     d.set_item("timestep_s", p.dt_s)?;
                     d.set_item("timestep_auto", p.dt_auto)?;
@@ -304,14 +304,8 @@ impl PyScenario {
                     d.set_item("particles", p.spec.count())?;
                     d.set_item("warnings", PyList::new(py, &p.warnings)?)?;
                 }
-                2 => packing_plan::<2>(py, &loaded, &opts, &d)?,
-                3 => packing_plan::<3>(py, &loaded, &opts, &d)?,
-                n => {
-                    return Err(errors::scenario_key(
-                        "simulation.dimension",
-                        format!("{n}: 1, 2 or 3"),
-                    ));
-                }
+                Plan::Packing2(p) => packing_plan::<2>(py, &p, &d)?,
+                Plan::Packing3(p) => packing_plan::<3>(py, &p, &d)?,
             }
             Ok(())
         })?;
@@ -362,13 +356,7 @@ impl PyScenario {
     }
 }
 
-fn packing_plan<const D: usize>(
-    py: Python<'_>,
-    loaded: &Loaded,
-    opts: &Options,
-    d: &Bound<'_, PyDict>,
-) -> PyResult<()> {
-    let p = packing::plan::<D>(loaded, opts).map_err(errors::run)?;
+fn packing_plan<const D: usize>(py: Python<'_>, p: &packing::Plan<D>, d: &Bound<'_, PyDict>) -> PyResult<()> {
     d.set_item("dimension", D)?;
     d.set_item("timestep_s", p.dt_s)?;
     d.set_item("timestep_auto", p.dt_auto)?;

@@ -10,6 +10,7 @@ use crate::scenario::PyScenario;
 use grainwave_io::outdir::OutDir;
 use grainwave_sim::chain::{self, Options, summary::Summary};
 use grainwave_sim::packing;
+use grainwave_sim::run::Plan;
 use grainwave_sim::scenario;
 use grainwave_sim::sweep::{self, Axis, Row, Scale};
 use pyo3::prelude::*;
@@ -98,9 +99,8 @@ fn run_variant(
 ) -> Result<(Option<ChainOut>, Option<serde_json::Value>), String> {
     let loaded = scenario::load_str(name, text, all).map_err(|e| e.to_string())?;
     let go = &mut |_: u64, _: u64| !cancel.load(Ordering::Relaxed);
-    match loaded.scenario.simulation.dimension {
-        1 => {
-            let plan = chain::plan(&loaded, opts).map_err(|e| e.to_string())?;
+    match Plan::new(&loaded, opts).map_err(|e| e.to_string())? {
+        Plan::Chain(plan) => {
             let o = chain::simulate(&plan, go).map_err(|e| e.to_string())?;
             let s = chain::summary::build(&o);
             let resolved = if keep_resolved {
@@ -110,19 +110,16 @@ fn run_variant(
             };
             Ok((Some((s, o.arrivals.arrival_s.clone(), resolved)), None))
         }
-        2 => {
-            let plan = packing::plan::<2>(&loaded, opts).map_err(|e| e.to_string())?;
+        Plan::Packing2(plan) => {
             let o = packing::simulate(&plan, &mut [], go).map_err(|e| e.to_string())?;
             let s = packing::summary::build(&o);
             Ok((None, serde_json::to_value(&s).ok()))
         }
-        3 => {
-            let plan = packing::plan::<3>(&loaded, opts).map_err(|e| e.to_string())?;
+        Plan::Packing3(plan) => {
             let o = packing::simulate(&plan, &mut [], go).map_err(|e| e.to_string())?;
             let s = packing::summary::build(&o);
             Ok((None, serde_json::to_value(&s).ok()))
         }
-        n => Err(format!("simulation.dimension = {n}: 1, 2 or 3")),
     }
 }
 

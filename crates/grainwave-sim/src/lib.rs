@@ -24,6 +24,7 @@ pub mod error;
 pub mod memory;
 pub mod packing;
 pub mod packing_plots;
+pub mod run;
 pub mod scenario;
 pub mod spacetime;
 pub mod step;

@@ -153,19 +153,16 @@ fn run_variant(
     if let Some(d) = dir {
         std::fs::create_dir_all(d).map_err(|e| grainwave_io::IoError::write(d, e))?;
     }
-    match loaded.scenario.simulation.dimension {
-        2 => {
-            let plan = crate::packing::plan::<2>(loaded, opts)?;
+    match crate::run::Plan::new(loaded, opts)? {
+        crate::run::Plan::Packing2(plan) => {
             let (_, summary) = crate::packing::experiment::run(loaded, &plan, dir, &mut |_, _| true)?;
             Ok((json(&summary), Vec::new()))
         }
-        3 => {
-            let plan = crate::packing::plan::<3>(loaded, opts)?;
+        crate::run::Plan::Packing3(plan) => {
             let (_, summary) = crate::packing::experiment::run(loaded, &plan, dir, &mut |_, _| true)?;
             Ok((json(&summary), Vec::new()))
         }
-        _ => {
-            let plan = chain::plan(loaded, opts)?;
+        crate::run::Plan::Chain(plan) => {
             let outcome = chain::simulate(&plan, &mut |_, _| true)?;
             let summary = chain::summary::build(&outcome);
             if let Some(d) = dir {

@@ -4,6 +4,7 @@ use grainwave_sim::chain::{
     self, Options,
     summary::{Summary, TimestepCheck},
 };
+use grainwave_sim::run::Plan;
 use grainwave_sim::scenario;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
@@ -56,17 +57,16 @@ pub fn run(args: Args) -> miette::Result<()> {
         eprintln!("note: {n}");
     }
     let opts = Options { force: args.force };
-    match loaded.scenario.simulation.dimension {
-        2 => return run_packing::<2>(&args, &loaded, &opts),
-        3 => return run_packing::<3>(&args, &loaded, &opts),
-        _ => {}
-    }
+    let plan = match Plan::new(&loaded, &opts)? {
+        Plan::Packing2(plan) => return run_packing::<2>(&args, &loaded, *plan),
+        Plan::Packing3(plan) => return run_packing::<3>(&args, &loaded, *plan),
+        Plan::Chain(plan) => *plan,
+    };
     if args.checkpoint_every.is_some() || args.resume.is_some() {
         miette::bail!(
             "--checkpoint-every and --resume apply to 2-D/3-D runs; a chain (simulation.dimension = 1) runs in seconds and is rerun instead"
         );
     }
-    let plan = chain::plan(&loaded, &opts)?;
     let target = args.out.clone().unwrap_or_else(|| default_out(&args.scenario));
     let out = OutDir::create(&target, args.overwrite)?;
     let bar = progress_bar(plan.steps, args.quiet);
@@ -105,7 +105,11 @@ pub fn run(args: Args) -> miette::Result<()> {
 }
 
 /// `grainwave run` for a 2-D/3-D scenario.
-fn run_packing<const D: usize>(args: &Args, loaded: &scenario::Loaded, opts: &Options) -> miette::Result<()> {
+fn run_packing<const D: usize>(
+    args: &Args,
+    loaded: &scenario::Loaded,
+    mut plan: grainwave_sim::packing::Plan<D>,
+) -> miette::Result<()> {
     use grainwave_sim::packing;
     use grainwave_sim::packing::restart::{Every, Resume};
     let every = args
@@ -115,7 +119,6 @@ fn run_packing<const D: usize>(args: &Args, loaded: &scenario::Loaded, opts: &Op
         .transpose()
         .map_err(|m| miette::miette!("{m}"))?;
     let resume = args.resume.as_deref().map(Resume::read).transpose()?;
-    let mut plan = packing::plan::<D>(loaded, opts)?;
     if args.check_timestep {
         eprintln!("note: --check-timestep compares wave speeds and applies to chains; ignored");
     }
