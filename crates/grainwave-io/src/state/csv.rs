@@ -62,56 +62,86 @@ fn parse_header_comment(line: &str, t: &mut StateTable) -> Result<(), String> {
     Ok(())
 }
 
-/// Parses CSV text (see [`read_csv`]); the error names the line.
-pub fn parse_csv(text: &str, dim: usize) -> Result<StateTable, String> {
-    let axes = ["x", "y", "z"];
-    let mut t = StateTable::default();
-    for l in text
-        .lines()
-        .take_while(|l| l.trim().is_empty() || l.trim_start().starts_with('#'))
-    {
-        parse_header_comment(l, &mut t)?;
-    }
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-    let Some((hline, header)) = lines.next() else {
-        return Err("the file is empty: expected a header row such as x,y,z,r,vx,vy,vz".into());
-    };
-    let cols: Vec<String> = header.split(',').map(|c| c.trim().to_lowercase()).collect();
-    let find = |name: &str| cols.iter().position(|c| c == name);
-    let need = |name: &str| {
-        find(name).ok_or_else(|| {
+/// Where each quantity is in a row: the header's column indices.
+struct Columns {
+    /// the header's column names, trimmed and lower-case
+    names: Vec<String>,
+    /// x, y, z up to the dimension
+    pos: Vec<usize>,
+    /// the radius (`r` or `radius`)
+    r: usize,
+    /// vx, vy, vz up to the dimension, when present
+    vel: Vec<Option<usize>>,
+    /// wx, wy, wz, when present
+    w: Vec<Option<usize>>,
+    /// the optional `species` column
+    species: Option<usize>,
+    /// the optional `fixed` column
+    fixed: Option<usize>,
+    /// the optional `id` column
+    id: Option<usize>,
+    /// the optional `mass` column
+    mass: Option<usize>,
+    /// positions and velocities beyond the dimension (they must be zero)
+    extra: Vec<usize>,
+}
+
+impl Columns {
+    /// Finds the columns in the header row `header` (0-based line `hline`) for `dim` axes.
+    fn find(header: &str, hline: usize, dim: usize) -> Result<Columns, String> {
+        let axes = ["x", "y", "z"];
+        let cols: Vec<String> = header.split(',').map(|c| c.trim().to_lowercase()).collect();
+        let find = |name: &str| cols.iter().position(|c| c == name);
+        let need = |name: &str| {
+            find(name).ok_or_else(|| {
+                format!(
+                    "line {}: the header has no `{name}` column (found: {})",
+                    hline + 1,
+                    cols.join(", ")
+                )
+            })
+        };
+        let pos: Vec<usize> = axes[..dim].iter().map(|a| need(a)).collect::<Result<_, _>>()?;
+        let r = find("r").or_else(|| find("radius")).ok_or_else(|| {
             format!(
-                "line {}: the header has no `{name}` column (found: {})",
+                "line {}: the header has no `r` (radius) column (found: {})",
                 hline + 1,
                 cols.join(", ")
             )
+        })?;
+        let vel: Vec<Option<usize>> = ["vx", "vy", "vz"][..dim].iter().map(|a| find(a)).collect();
+        let w: Vec<Option<usize>> = ["wx", "wy", "wz"].iter().map(|a| find(a)).collect();
+        let (species, fixed, id, mass) = (find("species"), find("fixed"), find("id"), find("mass"));
+        // columns beyond the dimension must be zero (a 3-D file read as 2-D would lose data)
+        let extra: Vec<usize> = axes[dim..]
+            .iter()
+            .chain(["vx", "vy", "vz"][dim..].iter())
+            .filter_map(|a| find(a))
+            .collect();
+        Ok(Columns {
+            names: cols,
+            pos,
+            r,
+            vel,
+            w,
+            species,
+            fixed,
+            id,
+            mass,
+            extra,
         })
-    };
-    let pos_idx: Vec<usize> = axes[..dim].iter().map(|a| need(a)).collect::<Result<_, _>>()?;
-    let r_idx = find("r").or_else(|| find("radius")).ok_or_else(|| {
-        format!(
-            "line {}: the header has no `r` (radius) column (found: {})",
-            hline + 1,
-            cols.join(", ")
-        )
-    })?;
-    let vel_idx: Vec<Option<usize>> = ["vx", "vy", "vz"][..dim].iter().map(|a| find(a)).collect();
-    let w_idx: Vec<Option<usize>> = ["wx", "wy", "wz"].iter().map(|a| find(a)).collect();
-    let (sp_idx, fx_idx, id_idx, m_idx) = (find("species"), find("fixed"), find("id"), find("mass"));
-    // columns beyond the dimension must be zero (a 3-D file read as 2-D would lose data)
-    let extra: Vec<usize> = axes[dim..]
-        .iter()
-        .chain(["vx", "vy", "vz"][dim..].iter())
-        .filter_map(|a| find(a))
-        .collect();
-    t.pos = vec![Vec::new(); dim];
-    t.vel = vec![Vec::new(); dim];
-    t.omega = vec![Vec::new(); if w_idx.iter().any(|w| w.is_some()) { 3 } else { 0 }];
-    let mut id_line: HashMap<u64, usize> = HashMap::new();
-    for (ln, line) in lines {
+    }
+
+    /// Appends the particle of `line` (0-based line `ln`) to `t`; `id_line` maps the ids
+    /// seen so far to their line numbers.
+    fn push_row(
+        &self,
+        t: &mut StateTable,
+        ln: usize,
+        line: &str,
+        id_line: &mut HashMap<u64, usize>,
+    ) -> Result<(), String> {
+        let (cols, dim) = (&self.names, t.pos.len());
         let cells: Vec<&str> = line.split(',').map(|c| c.trim()).collect();
         if cells.len() != cols.len() {
             return Err(format!(
@@ -139,10 +169,10 @@ pub fn parse_csv(text: &str, dim: usize) -> Result<StateTable, String> {
             }
             Ok(v)
         };
-        for (c, &i) in pos_idx.iter().enumerate() {
+        for (c, &i) in self.pos.iter().enumerate() {
             t.pos[c].push(num(i)?);
         }
-        for &i in &extra {
+        for &i in &self.extra {
             if num(i)? != 0.0 {
                 return Err(format!(
                     "line {}: column `{}` is not zero, but the scenario is {dim}-D",
@@ -151,33 +181,33 @@ pub fn parse_csv(text: &str, dim: usize) -> Result<StateTable, String> {
                 ));
             }
         }
-        for (c, i) in vel_idx.iter().enumerate() {
+        for (c, i) in self.vel.iter().enumerate() {
             t.vel[c].push(match i {
                 Some(i) => num(*i)?,
                 None => 0.0,
             });
         }
         if !t.omega.is_empty() {
-            for (c, i) in w_idx.iter().enumerate() {
+            for (c, i) in self.w.iter().enumerate() {
                 t.omega[c].push(match i {
                     Some(i) => num(*i)?,
                     None => 0.0,
                 });
             }
         }
-        let r = num(r_idx)?;
+        let r = num(self.r)?;
         if r <= 0.0 {
             return Err(format!("line {}: radius {r} m; it must be > 0", ln + 1));
         }
         t.radius.push(r);
-        if let Some(i) = sp_idx {
+        if let Some(i) = self.species {
             t.species.push(cells[i].to_string());
         }
-        if let Some(i) = fx_idx {
+        if let Some(i) = self.fixed {
             t.fixed
                 .push(matches!(cells[i].to_lowercase().as_str(), "1" | "true" | "yes"));
         }
-        if let Some(i) = id_idx {
+        if let Some(i) = self.id {
             let id = cells[i]
                 .parse::<u64>()
                 .ok()
@@ -197,13 +227,40 @@ pub fn parse_csv(text: &str, dim: usize) -> Result<StateTable, String> {
             }
             t.id.push(id);
         }
-        if let Some(i) = m_idx {
+        if let Some(i) = self.mass {
             let m = num(i)?;
             if m <= 0.0 {
                 return Err(format!("line {}: mass {m} kg; it must be > 0", ln + 1));
             }
             t.mass.push(m);
         }
+        Ok(())
+    }
+}
+
+/// Parses CSV text (see [`read_csv`]); the error names the line.
+pub fn parse_csv(text: &str, dim: usize) -> Result<StateTable, String> {
+    let mut t = StateTable::default();
+    for l in text
+        .lines()
+        .take_while(|l| l.trim().is_empty() || l.trim_start().starts_with('#'))
+    {
+        parse_header_comment(l, &mut t)?;
+    }
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
+    let Some((hline, header)) = lines.next() else {
+        return Err("the file is empty: expected a header row such as x,y,z,r,vx,vy,vz".into());
+    };
+    let cols = Columns::find(header, hline, dim)?;
+    t.pos = vec![Vec::new(); dim];
+    t.vel = vec![Vec::new(); dim];
+    t.omega = vec![Vec::new(); if cols.w.iter().any(|w| w.is_some()) { 3 } else { 0 }];
+    let mut id_line: HashMap<u64, usize> = HashMap::new();
+    for (ln, line) in lines {
+        cols.push_row(&mut t, ln, line, &mut id_line)?;
     }
     if t.is_empty() {
         return Err("the file has a header but no particles".into());
