@@ -43,6 +43,7 @@ mod decor;
 mod encode;
 mod figure;
 mod geom;
+mod look;
 mod panel;
 mod panel_data;
 mod prepare;

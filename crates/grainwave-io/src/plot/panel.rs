@@ -2,8 +2,8 @@
 use super::PlotError;
 use super::axes::{Axes, LegendPos, Scale};
 use super::canvas::Canvas;
-use super::decor::{entries, looks};
 use super::geom::Rect;
+use super::look::{entries, looks};
 use super::prepare::{Axis, Prepared};
 use super::style::Color;
 use super::ticks::{self, Ticks};

@@ -8,7 +8,7 @@ use super::raster;
 use super::style::{Color, Dash, Marker, SPAN_PALETTE};
 use plotters::prelude::DrawingBackend;
 
-use super::decor::Look;
+use super::look::Look;
 use super::panel::{LABEL_PX, Layout, Metrics, PanelCtx, SPAN_PX, TEXT};
 
 impl PanelCtx<'_> {
