@@ -60,16 +60,33 @@ impl PanelCtx<'_> {
         pts
     }
 
+    /// Draws the frame, the axis ticks and labels, the title and the colour bar.
     pub(super) fn draw_axes<DB: DrawingBackend>(
         &self,
         cv: &mut Canvas<DB>,
         lay: &Layout,
         m: &Metrics,
     ) -> Result<(), PlotError> {
-        let (ax, p, plot) = (self.ax, self.prep, lay.plot);
+        let lw = 1.2;
+        let yw = self.draw_ticks(cv, lay, m, lw)?;
+        cv.stroke_rect(lay.plot, TEXT, lw)?;
+        self.draw_labels(cv, lay, m, yw)?;
+        self.draw_colorbar(cv, lay, m, lw)
+    }
+
+    /// Draws the x and y ticks (line width `lw`) and their labels; returns the width of the
+    /// widest y tick label.
+    fn draw_ticks<DB: DrawingBackend>(
+        &self,
+        cv: &mut Canvas<DB>,
+        lay: &Layout,
+        m: &Metrics,
+        lw: f64,
+    ) -> Result<f64, PlotError> {
+        let (p, plot) = (self.prep, lay.plot);
         let map = self.mapper(plot);
         let f = m.f;
-        let (tl, lw) = (m.tick_len, 1.2);
+        let tl = m.tick_len;
         for (t, s) in &lay.xt.major {
             let x = map((*t, p.y.lo)).0;
             cv.polyline(&[(x, plot.y1), (x, plot.y1 + tl)], TEXT, 1.0, lw, Dash::Solid)?;
@@ -120,7 +137,21 @@ impl PanelCtx<'_> {
                 Dash::Solid,
             )?;
         }
-        cv.stroke_rect(plot, TEXT, lw)?;
+        Ok(yw)
+    }
+
+    /// Draws the x and y axis labels and the panel title, each shrunk to fit the panel;
+    /// `yw` is the width of the widest y tick label.
+    fn draw_labels<DB: DrawingBackend>(
+        &self,
+        cv: &mut Canvas<DB>,
+        lay: &Layout,
+        m: &Metrics,
+        yw: f64,
+    ) -> Result<(), PlotError> {
+        let (ax, plot) = (self.ax, lay.plot);
+        let f = m.f;
+        let tl = m.tick_len;
         let (_, tick_h) = cv.text_size("0", TICK_PX * f, false);
         let cx = (plot.x0 + plot.x1) / 2.0;
         let room_x = 2.0 * (cx - self.rect.x0).min(self.rect.x1 - cx) - m.pad;
@@ -165,6 +196,21 @@ impl PanelCtx<'_> {
                 true,
             )?;
         }
+        Ok(())
+    }
+
+    /// Draws the heatmap's colour bar with its ticks (line width `lw`) and label, when the
+    /// layout has one.
+    fn draw_colorbar<DB: DrawingBackend>(
+        &self,
+        cv: &mut Canvas<DB>,
+        lay: &Layout,
+        m: &Metrics,
+        lw: f64,
+    ) -> Result<(), PlotError> {
+        let (ax, p) = (self.ax, self.prep);
+        let f = m.f;
+        let tl = m.tick_len;
         if let (Some((r, t)), Some(h), Some(c)) = (&lay.cbar, &ax.heatmap, &p.color) {
             let (w, hh) = if cv.svg {
                 (r.w() as u32, 256)

@@ -62,6 +62,8 @@ pub(crate) struct PanelCtx<'a> {
 }
 
 impl PanelCtx<'_> {
+    /// Places the plot area (and the colour bar and an outside legend `legend_w` wide)
+    /// in the panel and chooses the ticks that fit it.
     pub(super) fn layout<DB: DrawingBackend>(
         &self,
         cv: &Canvas<DB>,
@@ -70,50 +72,12 @@ impl PanelCtx<'_> {
     ) -> Layout {
         let (ax, p, r) = (self.ax, self.prep, self.rect);
         let f = m.f;
-        let (_, tick_h) = cv.text_size("0", TICK_PX * f, false);
         let (_, lab_h) = cv.text_size("Ag", LABEL_PX * f, false);
-        let top = r.y0
-            + m.pad
-            + tick_h * 0.5
-            + if ax.title.is_some() {
-                cv.text_size("Ag", TITLE_PX * f, true).1 + m.pad
-            } else {
-                0.0
-            };
-        let bottom = r.y1
-            - m.pad
-            - if ax.x_label.is_some() {
-                lab_h + m.pad * 0.8
-            } else {
-                0.0
-            }
-            - tick_h
-            - m.pad * 0.6
-            - m.tick_len;
-        let cbar_w = |t: &Ticks| {
-            let lw = t
-                .major
-                .iter()
-                .map(|(_, s)| cv.text_size(s, TICK_PX * f, false).0)
-                .fold(0.0, f64::max);
-            let lab = ax
-                .heatmap
-                .as_ref()
-                .and_then(|h| h.label.as_ref())
-                .map_or(0.0, |_| lab_h + m.pad);
-            m.pad * 2.0 + 22.0 * cv.s * f + m.tick_len + m.pad * 0.6 + lw + lab
-        };
+        let (top, bottom) = self.top_bottom(cv, m, lab_h);
         let mut yt = axis_ticks(&p.y, bottom - top, 70.0 * cv.s * f);
         let mut plot_w = r.w() * 0.8;
         let mut xt = axis_ticks(&p.x, plot_w, 130.0 * cv.s * f);
-        let mut cbar_ticks = p.color.map(|c| {
-            let ax = Axis {
-                scale: if c.log { Scale::Log } else { Scale::Linear },
-                lo: c.lo,
-                hi: c.hi,
-            };
-            axis_ticks(&ax, bottom - top, 70.0 * cv.s * f)
-        });
+        let mut cbar_ticks = self.color_ticks(cv, m, bottom - top);
         let mut plot = r;
         for _ in 0..3 {
             let yw = yt
@@ -133,7 +97,7 @@ impl PanelCtx<'_> {
                 .map_or(0.0, |(_, s)| cv.text_size(s, TICK_PX * f, false).0);
             let mut right = r.x1 - m.pad - last_w * 0.5;
             if let Some(t) = &cbar_ticks {
-                right = r.x1 - m.pad - cbar_w(t);
+                right = r.x1 - m.pad - self.cbar_width(cv, m, lab_h, t);
             }
             if let Some(w) = legend_w {
                 right -= w + m.pad;
@@ -148,50 +112,14 @@ impl PanelCtx<'_> {
                 break;
             }
             plot_w = plot.w();
-            xt = axis_ticks(&p.x, plot_w, 130.0 * cv.s * f);
-            // Fewer ticks while labels would touch.
-            let mut per = 130.0;
-            while per < 600.0 {
-                let need: f64 = xt
-                    .major
-                    .iter()
-                    .map(|(_, s)| cv.text_size(s, TICK_PX * f, false).0 + 1.5 * m.pad)
-                    .sum();
-                if need < plot_w {
-                    break;
-                }
-                per *= 1.4;
-                xt = axis_ticks(&p.x, plot_w, per * cv.s * f);
-            }
+            xt = self.x_ticks_that_fit(cv, m, plot_w);
             yt = axis_ticks(&p.y, plot.h(), 70.0 * cv.s * f);
-            if let Some(c) = p.color {
-                let ax = Axis {
-                    scale: if c.log { Scale::Log } else { Scale::Linear },
-                    lo: c.lo,
-                    hi: c.hi,
-                };
-                cbar_ticks = Some(axis_ticks(&ax, plot.h(), 70.0 * cv.s * f));
+            if p.color.is_some() {
+                cbar_ticks = self.color_ticks(cv, m, plot.h());
             }
         }
         if ax.equal {
-            let (ux, uy) = ((p.x.hi - p.x.lo) / plot.w(), (p.y.hi - p.y.lo) / plot.h());
-            if ux > uy {
-                let h = (p.y.hi - p.y.lo) / ux;
-                let y0 = ((plot.y0 + plot.y1 - h) / 2.0).round();
-                plot = Rect {
-                    y0,
-                    y1: y0 + h.round(),
-                    ..plot
-                };
-            } else if uy > ux {
-                let w = (p.x.hi - p.x.lo) / uy;
-                let x0 = ((plot.x0 + plot.x1 - w) / 2.0).round();
-                plot = Rect {
-                    x0,
-                    x1: x0 + w.round(),
-                    ..plot
-                };
-            }
+            plot = self.equal_aspect(plot);
             xt = axis_ticks(&p.x, plot.w(), 130.0 * cv.s * f);
             yt = axis_ticks(&p.y, plot.h(), 70.0 * cv.s * f);
         }
@@ -219,6 +147,108 @@ impl PanelCtx<'_> {
             yt,
             cbar,
             legend_outside,
+        }
+    }
+
+    /// The top and bottom of the plot area: the panel less the title above and the x tick
+    /// labels and x label (`lab_h` high) below.
+    fn top_bottom<DB: DrawingBackend>(&self, cv: &Canvas<DB>, m: &Metrics, lab_h: f64) -> (f64, f64) {
+        let (ax, r) = (self.ax, self.rect);
+        let f = m.f;
+        let (_, tick_h) = cv.text_size("0", TICK_PX * f, false);
+        let top = r.y0
+            + m.pad
+            + tick_h * 0.5
+            + if ax.title.is_some() {
+                cv.text_size("Ag", TITLE_PX * f, true).1 + m.pad
+            } else {
+                0.0
+            };
+        let bottom = r.y1
+            - m.pad
+            - if ax.x_label.is_some() {
+                lab_h + m.pad * 0.8
+            } else {
+                0.0
+            }
+            - tick_h
+            - m.pad * 0.6
+            - m.tick_len;
+        (top, bottom)
+    }
+
+    /// The colour bar's ticks for a bar `len_px` high, when the panel has a heatmap.
+    fn color_ticks<DB: DrawingBackend>(&self, cv: &Canvas<DB>, m: &Metrics, len_px: f64) -> Option<Ticks> {
+        self.prep.color.map(|c| {
+            let ax = Axis {
+                scale: if c.log { Scale::Log } else { Scale::Linear },
+                lo: c.lo,
+                hi: c.hi,
+            };
+            axis_ticks(&ax, len_px, 70.0 * cv.s * m.f)
+        })
+    }
+
+    /// The width the colour bar takes right of the plot with its ticks `t` and its label
+    /// (`lab_h` high).
+    fn cbar_width<DB: DrawingBackend>(&self, cv: &Canvas<DB>, m: &Metrics, lab_h: f64, t: &Ticks) -> f64 {
+        let f = m.f;
+        let lw = t
+            .major
+            .iter()
+            .map(|(_, s)| cv.text_size(s, TICK_PX * f, false).0)
+            .fold(0.0, f64::max);
+        let lab = self
+            .ax
+            .heatmap
+            .as_ref()
+            .and_then(|h| h.label.as_ref())
+            .map_or(0.0, |_| lab_h + m.pad);
+        m.pad * 2.0 + 22.0 * cv.s * f + m.tick_len + m.pad * 0.6 + lw + lab
+    }
+
+    /// The x ticks for a plot `plot_w` wide: fewer while their labels would touch.
+    fn x_ticks_that_fit<DB: DrawingBackend>(&self, cv: &Canvas<DB>, m: &Metrics, plot_w: f64) -> Ticks {
+        let (p, f) = (self.prep, m.f);
+        let mut xt = axis_ticks(&p.x, plot_w, 130.0 * cv.s * f);
+        let mut per = 130.0;
+        while per < 600.0 {
+            let need: f64 = xt
+                .major
+                .iter()
+                .map(|(_, s)| cv.text_size(s, TICK_PX * f, false).0 + 1.5 * m.pad)
+                .sum();
+            if need < plot_w {
+                break;
+            }
+            per *= 1.4;
+            xt = axis_ticks(&p.x, plot_w, per * cv.s * f);
+        }
+        xt
+    }
+
+    /// `plot` shrunk in width or height and centred so that x and y units are equally long.
+    fn equal_aspect(&self, plot: Rect) -> Rect {
+        let p = self.prep;
+        let (ux, uy) = ((p.x.hi - p.x.lo) / plot.w(), (p.y.hi - p.y.lo) / plot.h());
+        if ux > uy {
+            let h = (p.y.hi - p.y.lo) / ux;
+            let y0 = ((plot.y0 + plot.y1 - h) / 2.0).round();
+            Rect {
+                y0,
+                y1: y0 + h.round(),
+                ..plot
+            }
+        } else if uy > ux {
+            let w = (p.x.hi - p.x.lo) / uy;
+            let x0 = ((plot.x0 + plot.x1 - w) / 2.0).round();
+            Rect {
+                x0,
+                x1: x0 + w.round(),
+                ..plot
+            }
+        } else {
+            plot
         }
     }
 

@@ -1,7 +1,7 @@
 //! Draws a panel's data: heatmap, grid, spans, histograms, series, error bars, markers,
 //! reference lines.
 use super::PlotError;
-use super::axes::Scale;
+use super::axes::{Scale, Series};
 use super::canvas::{Al, Canvas};
 use super::geom::{Rect, clip_polyline, decimate};
 use super::raster;
@@ -10,8 +10,11 @@ use plotters::prelude::DrawingBackend;
 
 use super::look::Look;
 use super::panel::{LABEL_PX, Layout, Metrics, PanelCtx, SPAN_PX, TEXT};
+use super::prepare::SeriesPts;
 
 impl PanelCtx<'_> {
+    /// Draws the data of the panel in the plot area: background, heatmap or grid, spans,
+    /// histograms, series, reference lines, and "no data" when there is none.
     pub(super) fn draw_data<DB: DrawingBackend>(
         &self,
         cv: &mut Canvas<DB>,
@@ -19,6 +22,22 @@ impl PanelCtx<'_> {
         m: &Metrics,
         lk: &[Look],
         hc: &[Color],
+    ) -> Result<(), PlotError> {
+        self.draw_background(cv, lay)?;
+        self.draw_spans(cv, lay.plot, m)?;
+        self.draw_hists(cv, lay.plot, hc)?;
+        for ((s, l), sp) in self.ax.series.iter().zip(lk).zip(&self.prep.series) {
+            self.draw_series(cv, lay.plot, m, s, l, sp)?;
+        }
+        self.draw_refs(cv, lay.plot)?;
+        self.draw_no_data(cv, lay.plot, m)
+    }
+
+    /// Fills the plot area white, then draws the heatmap or else the grid (unless hidden).
+    fn draw_background<DB: DrawingBackend>(
+        &self,
+        cv: &mut Canvas<DB>,
+        lay: &Layout,
     ) -> Result<(), PlotError> {
         let (ax, p) = (self.ax, self.prep);
         let plot = lay.plot;
@@ -50,6 +69,18 @@ impl PanelCtx<'_> {
                 )?;
             }
         }
+        Ok(())
+    }
+
+    /// Draws the shaded x spans, clipped to the plot area, with their labels.
+    fn draw_spans<DB: DrawingBackend>(
+        &self,
+        cv: &mut Canvas<DB>,
+        plot: Rect,
+        m: &Metrics,
+    ) -> Result<(), PlotError> {
+        let (ax, p) = (self.ax, self.prep);
+        let map = self.mapper(plot);
         for (i, s) in ax.spans.iter().enumerate() {
             let (a, b) = (p.x.t(s.x0), p.x.t(s.x1));
             if !(a.is_finite() && b.is_finite()) {
@@ -86,6 +117,18 @@ impl PanelCtx<'_> {
                 )?;
             }
         }
+        Ok(())
+    }
+
+    /// Draws the histograms (colours `hc`): translucent bars and an outline.
+    fn draw_hists<DB: DrawingBackend>(
+        &self,
+        cv: &mut Canvas<DB>,
+        plot: Rect,
+        hc: &[Color],
+    ) -> Result<(), PlotError> {
+        let p = self.prep;
+        let map = self.mapper(plot);
         for (b, &c) in p.hists.iter().zip(hc) {
             let base = if p.y.scale == Scale::Log {
                 p.y.lo
@@ -133,66 +176,87 @@ impl PanelCtx<'_> {
                 }
             }
         }
-        for ((s, l), (pts, err)) in ax.series.iter().zip(lk).zip(&p.series) {
-            let mut px: Vec<(f64, f64)> = pts.iter().map(|&q| map(q)).collect();
-            if s.line {
-                let sorted = px
-                    .windows(2)
-                    .all(|w| w[1].0 >= w[0].0 || w[1].0.is_nan() || w[0].0.is_nan());
-                let line_pts = if sorted && px.len() > 4 * plot.w() as usize {
-                    decimate(&px)
+        Ok(())
+    }
+
+    /// Draws one series (style `s`, colour and marker `l`, points and error bars `sp`): its
+    /// line (reduced to the per-column envelope when dense), error bars and markers.
+    fn draw_series<DB: DrawingBackend>(
+        &self,
+        cv: &mut Canvas<DB>,
+        plot: Rect,
+        m: &Metrics,
+        s: &Series,
+        l: &Look,
+        sp: &SeriesPts,
+    ) -> Result<(), PlotError> {
+        let (pts, err) = sp;
+        let map = self.mapper(plot);
+        let mut px: Vec<(f64, f64)> = pts.iter().map(|&q| map(q)).collect();
+        if s.line {
+            let sorted = px
+                .windows(2)
+                .all(|w| w[1].0 >= w[0].0 || w[1].0.is_nan() || w[0].0.is_nan());
+            let line_pts = if sorted && px.len() > 4 * plot.w() as usize {
+                decimate(&px)
+            } else {
+                px.clone()
+            };
+            for seg in clip_polyline(&line_pts, &plot) {
+                cv.polyline(&seg, l.color, s.alpha, s.width, s.dash)?;
+            }
+        }
+        if let Some(e) = err {
+            let cap = 4.0 * cv.s * m.f;
+            for (q, &(lo, hi)) in px.iter().zip(e) {
+                if !(q.0.is_finite() && q.0 >= plot.x0 && q.0 <= plot.x1) {
+                    continue;
+                }
+                let lo = if lo.is_finite() { map((0.0, lo)).1 } else { plot.y1 };
+                let hi = if hi.is_finite() {
+                    map((0.0, hi)).1
                 } else {
-                    px.clone()
+                    continue;
                 };
-                for seg in clip_polyline(&line_pts, &plot) {
-                    cv.polyline(&seg, l.color, s.alpha, s.width, s.dash)?;
+                for seg in clip_polyline(&[(q.0, lo), (q.0, hi)], &plot) {
+                    cv.polyline(&seg, l.color, s.alpha, 1.3, Dash::Solid)?;
                 }
-            }
-            if let Some(e) = err {
-                let cap = 4.0 * cv.s * m.f;
-                for (q, &(lo, hi)) in px.iter().zip(e) {
-                    if !(q.0.is_finite() && q.0 >= plot.x0 && q.0 <= plot.x1) {
-                        continue;
+                for yy in [lo, hi] {
+                    if yy >= plot.y0 && yy <= plot.y1 {
+                        cv.polyline(
+                            &[(q.0 - cap, yy), (q.0 + cap, yy)],
+                            l.color,
+                            s.alpha,
+                            1.3,
+                            Dash::Solid,
+                        )?;
                     }
-                    let lo = if lo.is_finite() { map((0.0, lo)).1 } else { plot.y1 };
-                    let hi = if hi.is_finite() {
-                        map((0.0, hi)).1
-                    } else {
-                        continue;
-                    };
-                    for seg in clip_polyline(&[(q.0, lo), (q.0, hi)], &plot) {
-                        cv.polyline(&seg, l.color, s.alpha, 1.3, Dash::Solid)?;
-                    }
-                    for yy in [lo, hi] {
-                        if yy >= plot.y0 && yy <= plot.y1 {
-                            cv.polyline(
-                                &[(q.0 - cap, yy), (q.0 + cap, yy)],
-                                l.color,
-                                s.alpha,
-                                1.3,
-                                Dash::Solid,
-                            )?;
-                        }
-                    }
-                }
-            }
-            if l.marker != Marker::None {
-                px.retain(|q| q.0.is_finite() && q.1.is_finite() && plot.contains(*q));
-                // One marker per canvas pixel is enough (keeps huge scatter plots small in SVG).
-                let mut seen = std::collections::HashSet::with_capacity(px.len().min(1 << 20));
-                px.retain(|q| seen.insert((q.0.round() as i32, q.1.round() as i32)));
-                for q in px {
-                    cv.marker(
-                        l.marker,
-                        q,
-                        s.marker_size * m.f.sqrt(),
-                        l.color,
-                        s.alpha,
-                        s.hollow,
-                    )?;
                 }
             }
         }
+        if l.marker != Marker::None {
+            px.retain(|q| q.0.is_finite() && q.1.is_finite() && plot.contains(*q));
+            // One marker per canvas pixel is enough (keeps huge scatter plots small in SVG).
+            let mut seen = std::collections::HashSet::with_capacity(px.len().min(1 << 20));
+            px.retain(|q| seen.insert((q.0.round() as i32, q.1.round() as i32)));
+            for q in px {
+                cv.marker(
+                    l.marker,
+                    q,
+                    s.marker_size * m.f.sqrt(),
+                    l.color,
+                    s.alpha,
+                    s.hollow,
+                )?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Draws the horizontal and vertical reference lines, clipped to the plot area.
+    fn draw_refs<DB: DrawingBackend>(&self, cv: &mut Canvas<DB>, plot: Rect) -> Result<(), PlotError> {
+        let (ax, p) = (self.ax, self.prep);
+        let map = self.mapper(plot);
         for r in &ax.refs {
             let line = if r.vertical {
                 let x = map((p.x.t(r.at), 0.0)).0;
@@ -205,6 +269,17 @@ impl PanelCtx<'_> {
                 cv.polyline(&seg, r.color, 1.0, r.width, r.dash)?;
             }
         }
+        Ok(())
+    }
+
+    /// Writes "no data" in the middle of the plot area when the panel has nothing to show.
+    fn draw_no_data<DB: DrawingBackend>(
+        &self,
+        cv: &mut Canvas<DB>,
+        plot: Rect,
+        m: &Metrics,
+    ) -> Result<(), PlotError> {
+        let p = self.prep;
         if p.empty {
             let c = ((plot.x0 + plot.x1) / 2.0, (plot.y0 + plot.y1) / 2.0);
             cv.text(
