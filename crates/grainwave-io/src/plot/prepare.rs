@@ -1,6 +1,6 @@
 //! Checks a panel's data, transforms it to plotting space and chooses the axis ranges.
 use super::PlotError;
-use super::axes::{Axes, Bins, Scale};
+use super::axes::{Axes, Bins, Heatmap, Scale, Series};
 
 /// One axis: its scale and its range in plotting space (log10 units on log axes).
 #[derive(Debug, Clone, Copy)]
@@ -231,55 +231,7 @@ pub(crate) fn prepare(ax: &Axes, which: &str) -> Result<Prepared, PlotError> {
         .map(|r| manual(ys, r, &format!("{which}: y axis")))
         .transpose()?;
     for (i, s) in ax.series.iter().enumerate() {
-        let name = match &s.label {
-            Some(l) => format!("{which}: series {i} (`{l}`)"),
-            None => format!("{which}: series {i}"),
-        };
-        let pts: Vec<(f64, f64)> = if let Some(c) = &s.func {
-            let (a, b) = (to_space(xs, c.x0), to_space(xs, c.x1));
-            if !(a.is_finite() && b.is_finite() && a != b) {
-                return Err(PlotError::invalid(
-                    &name,
-                    format!("curve range {} .. {} is not valid on this x axis", c.x0, c.x1),
-                ));
-            }
-            (0..c.n)
-                .map(|k| {
-                    let t = a + (b - a) * k as f64 / (c.n - 1) as f64;
-                    let x = if xs == Scale::Log { 10f64.powf(t) } else { t };
-                    (t, to_space(ys, (c.f)(x)))
-                })
-                .collect()
-        } else {
-            if s.x.len() != s.y.len() {
-                return Err(PlotError::invalid(
-                    &name,
-                    format!("x has {} values but y has {}", s.x.len(), s.y.len()),
-                ));
-            }
-            s.x.iter()
-                .zip(&s.y)
-                .map(|(&x, &y)| (to_space(xs, x), to_space(ys, y)))
-                .collect()
-        };
-        let err = match &s.y_err {
-            None => None,
-            Some(e) if e.len() != s.y.len() => {
-                return Err(PlotError::invalid(
-                    &name,
-                    format!("y_err has {} values but y has {}", e.len(), s.y.len()),
-                ));
-            }
-            Some(e) => Some(
-                s.y.iter()
-                    .zip(e)
-                    .map(|(&y, &d)| {
-                        let d = d.abs();
-                        (to_space(ys, y - d), to_space(ys, y + d))
-                    })
-                    .collect::<Vec<_>>(),
-            ),
-        };
+        let (pts, err) = series_points(s, &series_name(s, i, which), xs, ys)?;
         for (k, &(x, y)) in pts.iter().enumerate() {
             // With a manual x range, the y range follows only the visible points.
             let visible = xr_manual.is_none_or(|(a, b)| x >= a && x <= b);
@@ -309,63 +261,180 @@ pub(crate) fn prepare(ax: &Axes, which: &str) -> Result<Prepared, PlotError> {
     let mut tight_y = false;
     let mut color = None;
     if let Some(h) = &ax.heatmap {
-        let name = format!("{which}: heatmap");
-        if h.rows == 0 || h.cols == 0 || h.data.len() != h.rows * h.cols {
-            return Err(PlotError::invalid(
-                &name,
-                format!(
-                    "data has {} values but rows × cols = {} × {} (need ≥ 1 each)",
-                    h.data.len(),
-                    h.rows,
-                    h.cols
-                ),
-            ));
-        }
-        let [x0, x1, y0, y1] = h.extent.unwrap_or([0.0, h.cols as f64, 0.0, h.rows as f64]);
-        for (v, s, is_x) in [(x0, xs, true), (x1, xs, true), (y0, ys, false), (y1, ys, false)] {
-            let t = to_space(s, v);
-            if !t.is_finite() {
-                return Err(PlotError::invalid(
-                    &name,
-                    format!("extent value {v} cannot be shown on this axis"),
-                ));
-            }
-            if is_x { bx.add(t) } else { by.add(t) }
-        }
-        if !(x1 > x0 && y1 > y0) {
-            return Err(PlotError::invalid(&name, "extent needs x0 < x1 and y0 < y1"));
-        }
+        color = Some(heatmap_scale(
+            h,
+            &format!("{which}: heatmap"),
+            (xs, ys),
+            &mut bx,
+            &mut by,
+        )?);
         tight_x = true;
         tight_y = true;
-        let cs = if h.log { Scale::Log } else { Scale::Linear };
-        let (lo, hi) = match h.limits {
-            Some((a, b)) => {
-                let (a, b) = (to_space(cs, a), to_space(cs, b));
-                if !(a.is_finite() && b.is_finite() && a < b) {
-                    return Err(PlotError::invalid(
-                        &name,
-                        "colour limits need lo < hi, finite (and positive on a log scale)",
-                    ));
-                }
-                (a, b)
-            }
-            None => {
-                let mut b = Bounds::new();
-                h.data.iter().for_each(|&v| b.add(to_space(cs, v)));
-                if !b.valid() {
-                    (0.0, 1.0)
-                } else if h.cmap.is_diverging() && !h.log {
-                    let m = b.lo.abs().max(b.hi.abs());
-                    if m > 0.0 { (-m, m) } else { (-1.0, 1.0) }
-                } else if b.hi > b.lo {
-                    (b.lo, b.hi)
-                } else {
-                    (b.lo - 0.5, b.hi + 0.5)
-                }
-            }
-        };
-        color = Some(ColorScale { lo, hi, log: h.log });
     }
+    let hists = histograms(ax, which, &mut bx, &mut by)?;
+    let empty = !bx.valid() && !by.valid();
+    let x = xr_manual.unwrap_or_else(|| pad(xs, &bx, if tight_x { 0.0 } else { 0.03 }));
+    let mut y = yr_manual.unwrap_or_else(|| pad(ys, &by, if tight_y { 0.0 } else { 0.05 }));
+    if yr_manual.is_none() && !ax.hists.is_empty() && ys == Scale::Linear && by.valid() && by.lo >= 0.0 {
+        y.0 = 0.0;
+    }
+    for (name, (lo, hi)) in [("x", x), ("y", y)] {
+        if !(hi - lo).is_finite() || hi - lo <= 0.0 {
+            return Err(PlotError::invalid(
+                format!("{which}: {name} axis"),
+                format!("the data range {lo:e} .. {hi:e} cannot be drawn (too wide or empty); set a range"),
+            ));
+        }
+    }
+    let (x, y) = (
+        Axis {
+            scale: xs,
+            lo: x.0,
+            hi: x.1,
+        },
+        Axis {
+            scale: ys,
+            lo: y.0,
+            hi: y.1,
+        },
+    );
+    Ok(Prepared {
+        x,
+        y,
+        series,
+        hists,
+        color,
+        empty,
+    })
+}
+
+/// How errors name series `i` of panel `which`: with its label when it has one.
+fn series_name(s: &Series, i: usize, which: &str) -> String {
+    match &s.label {
+        Some(l) => format!("{which}: series {i} (`{l}`)"),
+        None => format!("{which}: series {i}"),
+    }
+}
+
+/// A series' points (sampled from its function, or its x and y) and error-bar ends in
+/// plotting space (axis scales `xs`, `ys`); `name` names it in errors.
+fn series_points(s: &Series, name: &str, xs: Scale, ys: Scale) -> Result<SeriesPts, PlotError> {
+    let pts: Vec<(f64, f64)> = if let Some(c) = &s.func {
+        let (a, b) = (to_space(xs, c.x0), to_space(xs, c.x1));
+        if !(a.is_finite() && b.is_finite() && a != b) {
+            return Err(PlotError::invalid(
+                name,
+                format!("curve range {} .. {} is not valid on this x axis", c.x0, c.x1),
+            ));
+        }
+        (0..c.n)
+            .map(|k| {
+                let t = a + (b - a) * k as f64 / (c.n - 1) as f64;
+                let x = if xs == Scale::Log { 10f64.powf(t) } else { t };
+                (t, to_space(ys, (c.f)(x)))
+            })
+            .collect()
+    } else {
+        if s.x.len() != s.y.len() {
+            return Err(PlotError::invalid(
+                name,
+                format!("x has {} values but y has {}", s.x.len(), s.y.len()),
+            ));
+        }
+        s.x.iter()
+            .zip(&s.y)
+            .map(|(&x, &y)| (to_space(xs, x), to_space(ys, y)))
+            .collect()
+    };
+    let err = match &s.y_err {
+        None => None,
+        Some(e) if e.len() != s.y.len() => {
+            return Err(PlotError::invalid(
+                name,
+                format!("y_err has {} values but y has {}", e.len(), s.y.len()),
+            ));
+        }
+        Some(e) => Some(
+            s.y.iter()
+                .zip(e)
+                .map(|(&y, &d)| {
+                    let d = d.abs();
+                    (to_space(ys, y - d), to_space(ys, y + d))
+                })
+                .collect::<Vec<_>>(),
+        ),
+    };
+    Ok((pts, err))
+}
+
+/// Checks heatmap `h` (`name` names it in errors), adds its extent to the bounds `bx`, `by`
+/// (axis scales `(xs, ys)`) and chooses its colour limits.
+fn heatmap_scale(
+    h: &Heatmap,
+    name: &str,
+    (xs, ys): (Scale, Scale),
+    bx: &mut Bounds,
+    by: &mut Bounds,
+) -> Result<ColorScale, PlotError> {
+    if h.rows == 0 || h.cols == 0 || h.data.len() != h.rows * h.cols {
+        return Err(PlotError::invalid(
+            name,
+            format!(
+                "data has {} values but rows × cols = {} × {} (need ≥ 1 each)",
+                h.data.len(),
+                h.rows,
+                h.cols
+            ),
+        ));
+    }
+    let [x0, x1, y0, y1] = h.extent.unwrap_or([0.0, h.cols as f64, 0.0, h.rows as f64]);
+    for (v, s, is_x) in [(x0, xs, true), (x1, xs, true), (y0, ys, false), (y1, ys, false)] {
+        let t = to_space(s, v);
+        if !t.is_finite() {
+            return Err(PlotError::invalid(
+                name,
+                format!("extent value {v} cannot be shown on this axis"),
+            ));
+        }
+        if is_x { bx.add(t) } else { by.add(t) }
+    }
+    if !(x1 > x0 && y1 > y0) {
+        return Err(PlotError::invalid(name, "extent needs x0 < x1 and y0 < y1"));
+    }
+    let cs = if h.log { Scale::Log } else { Scale::Linear };
+    let (lo, hi) = match h.limits {
+        Some((a, b)) => {
+            let (a, b) = (to_space(cs, a), to_space(cs, b));
+            if !(a.is_finite() && b.is_finite() && a < b) {
+                return Err(PlotError::invalid(
+                    name,
+                    "colour limits need lo < hi, finite (and positive on a log scale)",
+                ));
+            }
+            (a, b)
+        }
+        None => {
+            let mut b = Bounds::new();
+            h.data.iter().for_each(|&v| b.add(to_space(cs, v)));
+            if !b.valid() {
+                (0.0, 1.0)
+            } else if h.cmap.is_diverging() && !h.log {
+                let m = b.lo.abs().max(b.hi.abs());
+                if m > 0.0 { (-m, m) } else { (-1.0, 1.0) }
+            } else if b.hi > b.lo {
+                (b.lo, b.hi)
+            } else {
+                (b.lo - 0.5, b.hi + 0.5)
+            }
+        }
+    };
+    Ok(ColorScale { lo, hi, log: h.log })
+}
+
+/// Bins the histograms of panel `ax` (`which` names it in errors) over their shared value
+/// range and adds their bins and heights to the bounds `bx`, `by`.
+fn histograms(ax: &Axes, which: &str, bx: &mut Bounds, by: &mut Bounds) -> Result<Vec<Binned>, PlotError> {
+    let (xs, ys) = (ax.x_scale, ax.y_scale);
     let mut hists = Vec::new();
     if !ax.hists.is_empty() {
         let mut all = Bounds::new();
@@ -402,38 +471,5 @@ pub(crate) fn prepare(ax: &Axes, which: &str) -> Result<Prepared, PlotError> {
             by.add(0.0);
         }
     }
-    let empty = !bx.valid() && !by.valid();
-    let x = xr_manual.unwrap_or_else(|| pad(xs, &bx, if tight_x { 0.0 } else { 0.03 }));
-    let mut y = yr_manual.unwrap_or_else(|| pad(ys, &by, if tight_y { 0.0 } else { 0.05 }));
-    if yr_manual.is_none() && !ax.hists.is_empty() && ys == Scale::Linear && by.valid() && by.lo >= 0.0 {
-        y.0 = 0.0;
-    }
-    for (name, (lo, hi)) in [("x", x), ("y", y)] {
-        if !(hi - lo).is_finite() || hi - lo <= 0.0 {
-            return Err(PlotError::invalid(
-                format!("{which}: {name} axis"),
-                format!("the data range {lo:e} .. {hi:e} cannot be drawn (too wide or empty); set a range"),
-            ));
-        }
-    }
-    let (x, y) = (
-        Axis {
-            scale: xs,
-            lo: x.0,
-            hi: x.1,
-        },
-        Axis {
-            scale: ys,
-            lo: y.0,
-            hi: y.1,
-        },
-    );
-    Ok(Prepared {
-        x,
-        y,
-        series,
-        hists,
-        color,
-        empty,
-    })
+    Ok(hists)
 }
