@@ -71,12 +71,16 @@ pub enum StepProblem {
 pub fn choose(r: &StepRequest) -> Result<Step, StepProblem> {
     match r.requested_s {
         None => {
-            let t = grainwave_theory::timestep::auto_timestep(
+            let t = match grainwave_theory::timestep::auto_timestep(
                 r.timescales.collision_s,
                 r.timescales.static_period_s,
                 r.divisor,
-            )
-            .map_err(|_| StepProblem::NothingToTime)?;
+            ) {
+                Ok(t) => t,
+                // a time scale that came out 0 or NaN (a speed or modulus outside what f64
+                // resolves) gives that step, which the caller reports naming the keys
+                Err(_) => r.timescales.shortest().ok_or(StepProblem::NothingToTime)? / r.divisor,
+            };
             Ok(Step {
                 dt_s: t.min(r.travel_s),
                 auto: true,
@@ -177,6 +181,12 @@ mod tests {
         let s = choose(&r).unwrap();
         assert_eq!(s.dt_s, 1e-7);
         assert!(s.travel_limited);
+    }
+
+    #[test]
+    fn a_degenerate_time_scale_gives_its_step_for_the_caller_to_report() {
+        // an underflowed contact time (1e-300 m/s): dt = 0, which the plans refuse by name
+        assert_eq!(choose(&request(None, Some(0.0), None)).unwrap().dt_s, 0.0);
     }
 
     #[test]
