@@ -17,6 +17,7 @@ pub fn material(m: &MaterialSpec) -> Material {
     }
 }
 
+/// The material `[materials.NAME]`; errors name `key` and the known materials.
 fn find_material<'a>(l: &'a Loaded, name: &str, key: &str) -> Result<&'a MaterialSpec, ScenarioError> {
     l.scenario.materials.get(name).ok_or_else(|| {
         let known: Vec<String> = l.scenario.materials.keys().map(|k| format!("\"{k}\"")).collect();
@@ -34,6 +35,7 @@ fn find_material<'a>(l: &'a Loaded, name: &str, key: &str) -> Result<&'a Materia
     })
 }
 
+/// The chain's material when it names none: `[material]`, or the only `[materials.NAME]`.
 fn default_material(l: &Loaded) -> Result<(String, MaterialSpec), ScenarioError> {
     if let Some(m) = &l.scenario.material {
         return Ok(("material".into(), *m));
@@ -49,6 +51,7 @@ fn default_material(l: &Loaded) -> Result<(String, MaterialSpec), ScenarioError>
     ))
 }
 
+/// Refuses a list `v` (at `key`) that does not have one value per `what` (`n` of them).
 fn list_len_check<T: Clone>(
     l: &Loaded,
     key: &str,
@@ -80,7 +83,44 @@ pub fn to_chain_spec(l: &Loaded) -> Result<ChainSpec, ScenarioError> {
     if n > 50_000_000 {
         return Err(l.error_at("chain.count", format!("{n}; at most 50 million beads")));
     }
-    // materials per bead: explicit names, the dimer's odd beads, else the default material
+    let names = bead_material_names(l, c, n)?;
+    let shape = bead_shape(l, c)?;
+    let (species, bead_species) = bead_species(l, &names, shape)?;
+    let radii = bead_radii(l, c, n)?;
+    let masses = bead_masses(l, c, n)?;
+    let gaps = bead_gaps(l, c, n)?;
+    // contact
+    let model = super::contact::normal_model(l)?;
+    let excitation = excitation(l)?;
+    let (left_wall, right_wall, wall_material) = end_walls(l, c, &gaps, &excitation)?;
+    let spec = ChainSpec {
+        species,
+        bead_species,
+        radii,
+        masses,
+        gaps,
+        precompression_n: c.precompression,
+        left_wall,
+        right_wall,
+        wall_material,
+        model,
+        restitution: s.contact.restitution,
+        excitation,
+    };
+    spec.validate().map_err(|e| dem_error(l, e))?;
+    grainwave_dem::contact::ContactLaws::new(spec.model, spec.restitution, &spec.species, &[])
+        .map_err(|e| dem_error(l, e))?;
+    Ok(spec)
+}
+
+/// The material name of each of the `n` beads with the key that gave it: `chain.material`
+/// (one or one per bead), the dimer's odd beads `chain.dimer.material`, else `None` (the
+/// default material).
+fn bead_material_names(
+    l: &Loaded,
+    c: &ChainSection,
+    n: usize,
+) -> Result<Vec<Option<(String, &'static str)>>, ScenarioError> {
     let mut names: Vec<Option<(String, &'static str)>> = vec![None; n];
     if let Some(m) = &c.material {
         list_len_check(l, "chain.material", m, n, "bead")?;
@@ -97,7 +137,12 @@ pub fn to_chain_spec(l: &Loaded) -> Result<ChainSpec, ScenarioError> {
             }
         }
     }
-    let shape = match c.shape {
+    Ok(names)
+}
+
+/// The beads' shape (`chain.shape`, with `chain.length` for cylinders).
+fn bead_shape(l: &Loaded, c: &ChainSection) -> Result<Shape, ScenarioError> {
+    match c.shape {
         ShapeName::Sphere => {
             if c.length.is_some() {
                 return Err(l.error_at(
@@ -105,7 +150,7 @@ pub fn to_chain_spec(l: &Loaded) -> Result<ChainSpec, ScenarioError> {
                     "a length applies to cylinders only (chain.shape = \"cylinder\")",
                 ));
             }
-            Shape::Sphere
+            Ok(Shape::Sphere)
         }
         ShapeName::Cylinder => {
             let len = c.length.ok_or_else(|| {
@@ -114,13 +159,23 @@ pub fn to_chain_spec(l: &Loaded) -> Result<ChainSpec, ScenarioError> {
             if !(len.is_finite() && len > 0.0) {
                 return Err(l.error_at("chain.length", format!("{len} m; it must be > 0")));
             }
-            Shape::Cylinder { length_m: len }
+            Ok(Shape::Cylinder { length_m: len })
         }
-    };
+    }
+}
+
+/// One species per distinct material name (in order of first use) and each bead's species
+/// index; `names` are [`bead_material_names`].
+fn bead_species(
+    l: &Loaded,
+    names: &[Option<(String, &'static str)>],
+    shape: Shape,
+) -> Result<(Vec<Species>, Vec<u16>), ScenarioError> {
+    let s = &l.scenario;
     let mut species: Vec<Species> = Vec::new();
-    let mut bead_species = Vec::with_capacity(n);
+    let mut bead_species = Vec::with_capacity(names.len());
     let mut default: Option<(String, MaterialSpec)> = None;
-    for name in &names {
+    for name in names {
         let (name, spec) = match name {
             Some((name, key)) => {
                 let m = match (name.as_str(), &s.material) {
@@ -149,7 +204,12 @@ pub fn to_chain_spec(l: &Loaded) -> Result<ChainSpec, ScenarioError> {
         };
         bead_species.push(idx as u16);
     }
-    // radii
+    Ok((species, bead_species))
+}
+
+/// The `n` beads' radii: `chain.radius`, scaled by `chain.taper`^i, the dimer's odd beads
+/// `chain.dimer.radius`.
+fn bead_radii(l: &Loaded, c: &ChainSection, n: usize) -> Result<Vec<f64>, ScenarioError> {
     list_len_check(l, "chain.radius", &c.radius, n, "bead")?;
     let mut radii: Vec<f64> = (0..n).map(|i| c.radius.get(i)).collect();
     for (i, r) in radii.iter().enumerate() {
@@ -185,7 +245,12 @@ pub fn to_chain_spec(l: &Loaded) -> Result<ChainSpec, ScenarioError> {
             }
         }
     }
-    // masses
+    Ok(radii)
+}
+
+/// The `n` beads' given masses (`chain.mass`, the dimer's odd beads `chain.dimer.mass`);
+/// `None` where the material's density gives it.
+fn bead_masses(l: &Loaded, c: &ChainSection, n: usize) -> Result<Vec<Option<f64>>, ScenarioError> {
     let mut masses: Vec<Option<f64>> = vec![None; n];
     if let Some(m) = &c.mass {
         list_len_check(l, "chain.mass", m, n, "bead")?;
@@ -202,8 +267,14 @@ pub fn to_chain_spec(l: &Loaded) -> Result<ChainSpec, ScenarioError> {
             }
         }
     }
-    // gaps
-    let gaps: Vec<f64> = match &c.gap {
+    Ok(masses)
+}
+
+/// The `n - 1` gaps between neighbours (`chain.gap`: one value, a list, or random draws
+/// seeded with its seed or `simulation.seed`).
+fn bead_gaps(l: &Loaded, c: &ChainSection, n: usize) -> Result<Vec<f64>, ScenarioError> {
+    let s = &l.scenario;
+    Ok(match &c.gap {
         GapSpec::One(g) => vec![*g; n - 1],
         GapSpec::Many(v) => {
             if v.len() != n - 1 {
@@ -236,11 +307,13 @@ pub fn to_chain_spec(l: &Loaded) -> Result<ChainSpec, ScenarioError> {
                 }
             }
         }
-    };
-    // contact
-    let model = super::contact::normal_model(l)?;
-    // excitation
-    let excitation = match (&s.striker, &s.piston) {
+    })
+}
+
+/// The excitation: exactly one of `[striker]` and `[piston]`, moving towards the chain.
+fn excitation(l: &Loaded) -> Result<Excitation, ScenarioError> {
+    let s = &l.scenario;
+    Ok(match (&s.striker, &s.piston) {
         (Some(st), None) => {
             if !(st.velocity.is_finite() && st.velocity > 0.0) {
                 return Err(l.error_at(
@@ -268,7 +341,17 @@ pub fn to_chain_spec(l: &Loaded) -> Result<ChainSpec, ScenarioError> {
             }
         }
         _ => return Err(l.error_at("striker", "give exactly one of [striker] and [piston]")),
-    };
+    })
+}
+
+/// The left and right end walls (`"auto"`: fixed when the chain is compressed, by
+/// precompression or a negative gap) and the walls' material (`chain.wall_material`).
+fn end_walls(
+    l: &Loaded,
+    c: &ChainSection,
+    gaps: &[f64],
+    excitation: &Excitation,
+) -> Result<(EndWall, EndWall, Option<Material>), ScenarioError> {
     let compressed = c.precompression > 0.0 || gaps.iter().any(|g| *g < 0.0);
     let end = |w: WallChoice| match w {
         WallChoice::Fixed => EndWall::Fixed,
@@ -291,22 +374,5 @@ pub fn to_chain_spec(l: &Loaded) -> Result<ChainSpec, ScenarioError> {
         None => None,
         Some(name) => Some(material(find_material(l, name, "chain.wall_material")?)),
     };
-    let spec = ChainSpec {
-        species,
-        bead_species,
-        radii,
-        masses,
-        gaps,
-        precompression_n: c.precompression,
-        left_wall: end(c.left_wall),
-        right_wall: end(c.right_wall),
-        wall_material,
-        model,
-        restitution: s.contact.restitution,
-        excitation,
-    };
-    spec.validate().map_err(|e| dem_error(l, e))?;
-    grainwave_dem::contact::ContactLaws::new(spec.model, spec.restitution, &spec.species, &[])
-        .map_err(|e| dem_error(l, e))?;
-    Ok(spec)
+    Ok((end(c.left_wall), end(c.right_wall), wall_material))
 }
