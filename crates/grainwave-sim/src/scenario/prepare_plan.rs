@@ -44,18 +44,34 @@ pub(super) enum Plan {
     },
 }
 
-pub(super) fn plan_step(
-    l: &Loaded,
+/// One step of `[[prepare.steps]]` being checked: its section, its number (for the keys of
+/// errors) and the names of the walls it may move.
+struct Step<'a> {
+    l: &'a Loaded,
     i: usize,
-    s: &StepSection,
-    wall_names: &[String],
-    dim: usize,
-) -> Result<Plan, ScenarioError> {
-    let key = |k: &str| format!("prepare.steps.{i}.{k}");
-    let need = |v: Option<f64>, k: &str, what: &str| {
-        v.ok_or_else(|| l.error_at(&key(k), format!("a {} step needs `{k}` ({what})", s.kind.name())))
-    };
-    let settle = || -> Result<SettleOptions, ScenarioError> {
+    s: &'a StepSection,
+    wall_names: &'a [String],
+}
+
+impl Step<'_> {
+    /// `prepare.steps.N.k`
+    fn key(&self, k: &str) -> String {
+        format!("prepare.steps.{}.{k}", self.i)
+    }
+
+    /// The value of `k` this kind of step needs, or an error naming `what` it is.
+    fn need(&self, v: Option<f64>, k: &str, what: &str) -> Result<f64, ScenarioError> {
+        v.ok_or_else(|| {
+            self.l.error_at(
+                &self.key(k),
+                format!("a {} step needs `{k}` ({what})", self.s.kind.name()),
+            )
+        })
+    }
+
+    /// The settling options (`threshold`, `damping`, `max_time`) of a deposit or tap step.
+    fn settle(&self) -> Result<SettleOptions, ScenarioError> {
+        let (l, s) = (self.l, self.s);
         let d = SettleOptions::default();
         let o = SettleOptions {
             threshold: s.threshold.unwrap_or(d.threshold),
@@ -64,40 +80,27 @@ pub(super) fn plan_step(
             max_time_s: s.max_time.unwrap_or(d.max_time_s),
             check_every: d.check_every,
         };
-        positive(l, &key("threshold"), o.threshold, "")?;
-        positive(l, &key("max_time"), o.max_time_s, "s")?;
+        positive(l, &self.key("threshold"), o.threshold, "")?;
+        positive(l, &self.key("max_time"), o.max_time_s, "s")?;
         if !(0.0..1.0).contains(&o.damping) {
-            return Err(l.error_at(&key("damping"), format!("{}; it must lie in [0, 1)", o.damping)));
+            return Err(l.error_at(
+                &self.key("damping"),
+                format!("{}; it must lie in [0, 1)", o.damping),
+            ));
         }
         Ok(o)
-    };
-    let fire = FireOptions {
-        force_tolerance: s.force_tolerance,
-        max_steps: s.max_steps,
-        ..FireOptions::default()
-    };
-    fire.validate().map_err(|e| dem(l, &key("force_tolerance"), e))?;
-    let deformation = match s.deformation {
-        DeformationName::Isotropic => Deformation::Isotropic,
-        DeformationName::X => Deformation::Uniaxial(0),
-        DeformationName::Y => Deformation::Uniaxial(1),
-        DeformationName::Z => Deformation::Uniaxial(2),
-    };
-    if let Deformation::Uniaxial(a) = deformation
-        && a >= dim
-    {
-        return Err(l.error_at(
-            &key("deformation"),
-            format!("axis z in a {dim}-D scenario: use x or y"),
-        ));
     }
-    let walls = || -> Result<Vec<usize>, ScenarioError> {
-        s.walls
+
+    /// The indices of the walls the step names (`walls`).
+    fn walls(&self) -> Result<Vec<usize>, ScenarioError> {
+        let wall_names = self.wall_names;
+        self.s
+            .walls
             .iter()
             .map(|n| {
                 wall_names.iter().position(|w| w == n).ok_or_else(|| {
-                    l.error_at(
-                        &key("walls"),
+                    self.l.error_at(
+                        &self.key("walls"),
                         format!(
                             "no wall named \"{n}\"; the walls are {}",
                             wall_names
@@ -110,8 +113,11 @@ pub(super) fn plan_step(
                 })
             })
             .collect()
-    };
-    let wall_opts = |target: usize| -> Result<WallCompressOptions, ScenarioError> {
+    }
+
+    /// The options of a servo-wall step moving `target` walls (their forces set when it runs).
+    fn wall_opts(&self, target: usize) -> Result<WallCompressOptions, ScenarioError> {
+        let (l, s) = (self.l, self.s);
         let o = WallCompressOptions {
             walls: Vec::new(),
             target_force_n: vec![0.0; target],
@@ -122,162 +128,208 @@ pub(super) fn plan_step(
             kinetic_tolerance: 1e-6,
             max_time_s: s.max_time.unwrap_or(10.0),
         };
-        positive(l, &key("speed"), o.max_speed_m_s, "m/s")?;
-        positive(l, &key("max_time"), o.max_time_s, "s")?;
+        positive(l, &self.key("speed"), o.max_speed_m_s, "m/s")?;
+        positive(l, &self.key("max_time"), o.max_time_s, "s")?;
         if !(0.0..1.0).contains(&o.damping) {
-            return Err(l.error_at(&key("damping"), format!("{}; it must lie in [0, 1)", o.damping)));
+            return Err(l.error_at(
+                &self.key("damping"),
+                format!("{}; it must lie in [0, 1)", o.damping),
+            ));
         }
         Ok(o)
+    }
+}
+
+/// Checks step `i` (`s`) of `[[prepare.steps]]` in a `dim`-D scenario whose walls are
+/// `wall_names`, and plans it.
+pub(super) fn plan_step(
+    l: &Loaded,
+    i: usize,
+    s: &StepSection,
+    wall_names: &[String],
+    dim: usize,
+) -> Result<Plan, ScenarioError> {
+    let st = Step { l, i, s, wall_names };
+    let fire = FireOptions {
+        force_tolerance: s.force_tolerance,
+        max_steps: s.max_steps,
+        ..FireOptions::default()
     };
+    fire.validate()
+        .map_err(|e| dem(l, &st.key("force_tolerance"), e))?;
+    let deformation = match s.deformation {
+        DeformationName::Isotropic => Deformation::Isotropic,
+        DeformationName::X => Deformation::Uniaxial(0),
+        DeformationName::Y => Deformation::Uniaxial(1),
+        DeformationName::Z => Deformation::Uniaxial(2),
+    };
+    if let Deformation::Uniaxial(a) = deformation
+        && a >= dim
+    {
+        return Err(l.error_at(
+            &st.key("deformation"),
+            format!("axis z in a {dim}-D scenario: use x or y"),
+        ));
+    }
     if !(s.tolerance > 0.0 && s.tolerance < 1.0) {
         return Err(l.error_at(
-            &key("tolerance"),
+            &st.key("tolerance"),
             format!("{}; it must lie in (0, 1)", s.tolerance),
         ));
     }
     Ok(match s.kind {
-        StepKind::Deposit => Plan::Deposit(settle()?),
+        StepKind::Deposit => Plan::Deposit(st.settle()?),
         StepKind::Minimize => Plan::Minimize(fire),
-        StepKind::Compress => {
-            let target = match (s.pressure, s.reduced_pressure, s.packing_fraction) {
-                (Some(p), None, None) => CompressTarget::Pressure(positive(l, &key("pressure"), p, "Pa")?),
-                (None, Some(r), None) => {
-                    // resolved against E* when the system exists; carried as a negative marker
-                    CompressTarget::Pressure(-positive(l, &key("reduced_pressure"), r, "")?)
-                }
-                (None, None, Some(f)) => {
-                    if !(f > 0.0 && f < 1.0) {
-                        return Err(
-                            l.error_at(&key("packing_fraction"), format!("{f}; it must lie in (0, 1)"))
-                        );
-                    }
-                    CompressTarget::PackingFraction(f)
-                }
-                _ => {
-                    return Err(l.error_at(
-                        &key("pressure"),
-                        "a compress step needs one target: pressure [Pa], reduced_pressure (p/E*) or packing_fraction",
-                    ));
-                }
-            };
-            if s.walls.is_empty() {
-                let mut o = CompressOptions::new(target);
-                o.deformation = deformation;
-                o.pressure_tolerance = s.tolerance;
-                o.fire = fire;
-                Plan::Affine(o)
-            } else {
-                let pressure = match target {
-                    CompressTarget::Pressure(p) => p,
-                    CompressTarget::PackingFraction(_) => {
-                        return Err(l.error_at(
-                            &key("packing_fraction"),
-                            "servo walls compress to a pressure: give pressure or reduced_pressure, or drop `walls` for an affine compression",
-                        ));
-                    }
-                };
-                let w = walls()?;
-                Plan::Walls {
-                    opts: wall_opts(w.len())?,
-                    walls: w,
-                    pressure,
-                }
-            }
-        }
+        StepKind::Compress => plan_compress(&st, deformation, fire)?,
         StepKind::Tap => {
             let taps = s
                 .taps
-                .ok_or_else(|| l.error_at(&key("taps"), "a tap step needs `taps` (how many)"))?;
+                .ok_or_else(|| l.error_at(&st.key("taps"), "a tap step needs `taps` (how many)"))?;
             let speed = positive(
                 l,
-                &key("speed"),
-                need(s.speed, "speed", "kick speed [m/s]")?,
+                &st.key("speed"),
+                st.need(s.speed, "speed", "kick speed [m/s]")?,
                 "m/s",
             )?;
             Plan::Tap {
                 taps,
                 speed,
-                settle: settle()?,
+                settle: st.settle()?,
             }
         }
-        StepKind::StrainCurve => {
-            let axis = match deformation {
-                Deformation::Uniaxial(a) => a,
-                Deformation::Isotropic => {
-                    return Err(l.error_at(
-                        &key("deformation"),
-                        "a strain_curve step strains one axis: give deformation = \"x\", \"y\" or \"z\"",
-                    ));
-                }
-            };
-            let strains = match (&s.strains, &s.strain_range) {
-                (Some(v), None) => v.clone(),
-                (None, Some(r)) if r.len() == 2 => {
-                    strain_curve::log_strains(r[0], r[1], s.points.unwrap_or(12))
-                        .map_err(|e| dem(l, &key("strain_range"), e))?
-                }
-                (None, Some(r)) => {
-                    return Err(l.error_at(
-                        &key("strain_range"),
-                        format!("{} values; give [first, last]", r.len()),
-                    ));
-                }
-                (None, None) => {
-                    return Err(l.error_at(
-                        &key("strains"),
-                        "a strain_curve step needs `strains` (a list) or `strain_range` = [first, last]",
-                    ));
-                }
-                (Some(_), Some(_)) => {
-                    return Err(l.error_at(&key("strain_range"), "give strains or strain_range, not both"));
-                }
-            };
-            strain_curve::check_strains(&strains).map_err(|e| dem(l, &key("strains"), e))?;
-            Plan::StrainCurve { axis, strains, fire }
+        StepKind::StrainCurve => plan_strain_curve(&st, deformation, fire)?,
+        StepKind::Cycle => plan_cycle(&st, deformation, fire)?,
+    })
+}
+
+/// A compress step: to one target (pressure, reduced pressure or packing fraction), affine
+/// when it names no walls, else by servo walls (to a pressure only).
+fn plan_compress(st: &Step, deformation: Deformation, fire: FireOptions) -> Result<Plan, ScenarioError> {
+    let (l, s) = (st.l, st.s);
+    let target = match (s.pressure, s.reduced_pressure, s.packing_fraction) {
+        (Some(p), None, None) => CompressTarget::Pressure(positive(l, &st.key("pressure"), p, "Pa")?),
+        (None, Some(r), None) => {
+            // resolved against E* when the system exists; carried as a negative marker
+            CompressTarget::Pressure(-positive(l, &st.key("reduced_pressure"), r, "")?)
         }
-        StepKind::Cycle => {
-            let cycles = s
-                .cycles
-                .ok_or_else(|| l.error_at(&key("cycles"), "a cycle step needs `cycles` (how many)"))?;
-            if s.walls.is_empty() {
-                let strain = need(s.strain, "strain", "volumetric strain ΔV/V of each cycle")?;
-                if !(strain > 0.0 && strain < 0.5) {
-                    return Err(l.error_at(&key("strain"), format!("{strain}; it must lie in (0, 0.5)")));
-                }
-                Plan::CycleAffine {
-                    cycles,
-                    strain,
-                    deformation,
-                    fire,
-                }
-            } else {
-                let high = positive(
-                    l,
-                    &key("pressure"),
-                    need(s.pressure, "pressure", "loaded pressure [Pa]")?,
-                    "Pa",
-                )?;
-                let low = positive(
-                    l,
-                    &key("low_pressure"),
-                    need(s.low_pressure, "low_pressure", "unloaded pressure [Pa]")?,
-                    "Pa",
-                )?;
-                if low >= high {
-                    return Err(l.error_at(
-                        &key("low_pressure"),
-                        format!("{low} Pa; it must be below pressure = {high} Pa"),
-                    ));
-                }
-                let w = walls()?;
-                Plan::CycleWalls {
-                    opts: wall_opts(w.len())?,
-                    cycles,
-                    walls: w,
-                    high,
-                    low,
-                }
+        (None, None, Some(f)) => {
+            if !(f > 0.0 && f < 1.0) {
+                return Err(l.error_at(&st.key("packing_fraction"), format!("{f}; it must lie in (0, 1)")));
             }
+            CompressTarget::PackingFraction(f)
+        }
+        _ => {
+            return Err(l.error_at(
+                &st.key("pressure"),
+                "a compress step needs one target: pressure [Pa], reduced_pressure (p/E*) or packing_fraction",
+            ));
+        }
+    };
+    Ok(if s.walls.is_empty() {
+        let mut o = CompressOptions::new(target);
+        o.deformation = deformation;
+        o.pressure_tolerance = s.tolerance;
+        o.fire = fire;
+        Plan::Affine(o)
+    } else {
+        let pressure = match target {
+            CompressTarget::Pressure(p) => p,
+            CompressTarget::PackingFraction(_) => {
+                return Err(l.error_at(
+                    &st.key("packing_fraction"),
+                    "servo walls compress to a pressure: give pressure or reduced_pressure, or drop `walls` for an affine compression",
+                ));
+            }
+        };
+        let w = st.walls()?;
+        Plan::Walls {
+            opts: st.wall_opts(w.len())?,
+            walls: w,
+            pressure,
+        }
+    })
+}
+
+/// A strain_curve step: strains (a list, or a log range) of one axis.
+fn plan_strain_curve(st: &Step, deformation: Deformation, fire: FireOptions) -> Result<Plan, ScenarioError> {
+    let (l, s) = (st.l, st.s);
+    let axis = match deformation {
+        Deformation::Uniaxial(a) => a,
+        Deformation::Isotropic => {
+            return Err(l.error_at(
+                &st.key("deformation"),
+                "a strain_curve step strains one axis: give deformation = \"x\", \"y\" or \"z\"",
+            ));
+        }
+    };
+    let strains = match (&s.strains, &s.strain_range) {
+        (Some(v), None) => v.clone(),
+        (None, Some(r)) if r.len() == 2 => strain_curve::log_strains(r[0], r[1], s.points.unwrap_or(12))
+            .map_err(|e| dem(l, &st.key("strain_range"), e))?,
+        (None, Some(r)) => {
+            return Err(l.error_at(
+                &st.key("strain_range"),
+                format!("{} values; give [first, last]", r.len()),
+            ));
+        }
+        (None, None) => {
+            return Err(l.error_at(
+                &st.key("strains"),
+                "a strain_curve step needs `strains` (a list) or `strain_range` = [first, last]",
+            ));
+        }
+        (Some(_), Some(_)) => {
+            return Err(l.error_at(&st.key("strain_range"), "give strains or strain_range, not both"));
+        }
+    };
+    strain_curve::check_strains(&strains).map_err(|e| dem(l, &st.key("strains"), e))?;
+    Ok(Plan::StrainCurve { axis, strains, fire })
+}
+
+/// A cycle step: affine strain cycles when it names no walls, else servo walls between a
+/// high and a low pressure.
+fn plan_cycle(st: &Step, deformation: Deformation, fire: FireOptions) -> Result<Plan, ScenarioError> {
+    let (l, s) = (st.l, st.s);
+    let cycles = s
+        .cycles
+        .ok_or_else(|| l.error_at(&st.key("cycles"), "a cycle step needs `cycles` (how many)"))?;
+    Ok(if s.walls.is_empty() {
+        let strain = st.need(s.strain, "strain", "volumetric strain ΔV/V of each cycle")?;
+        if !(strain > 0.0 && strain < 0.5) {
+            return Err(l.error_at(&st.key("strain"), format!("{strain}; it must lie in (0, 0.5)")));
+        }
+        Plan::CycleAffine {
+            cycles,
+            strain,
+            deformation,
+            fire,
+        }
+    } else {
+        let high = positive(
+            l,
+            &st.key("pressure"),
+            st.need(s.pressure, "pressure", "loaded pressure [Pa]")?,
+            "Pa",
+        )?;
+        let low = positive(
+            l,
+            &st.key("low_pressure"),
+            st.need(s.low_pressure, "low_pressure", "unloaded pressure [Pa]")?,
+            "Pa",
+        )?;
+        if low >= high {
+            return Err(l.error_at(
+                &st.key("low_pressure"),
+                format!("{low} Pa; it must be below pressure = {high} Pa"),
+            ));
+        }
+        let w = st.walls()?;
+        Plan::CycleWalls {
+            opts: st.wall_opts(w.len())?,
+            cycles,
+            walls: w,
+            high,
+            low,
         }
     })
 }
