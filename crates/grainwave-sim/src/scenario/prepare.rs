@@ -17,7 +17,7 @@ use grainwave_dem::prepare::fire::minimize;
 use grainwave_dem::prepare::lattice::{self, LatticeKind, LatticeSpec};
 use grainwave_dem::prepare::mixture::{self, Amount, Component, MixtureSpec, RadiusDist, RatioBasis};
 use grainwave_dem::prepare::{deposit, random, relax, strain_curve};
-use grainwave_dem::{DemError, System, SystemBuilder};
+use grainwave_dem::{DemError, SimBox, System, SystemBuilder};
 use serde::Serialize;
 
 /// What one step did.
@@ -116,197 +116,223 @@ pub fn generate<const D: usize>(
     };
     let mut rng = random::seeded(seed(l));
     let bx = *b.simbox_ref();
-    let region_needed = |key: &str| {
-        l.error_at(
-            key,
-            "the particles need a region: give a [box] with a size (or this key)",
-        )
-    };
     let mut out = Vec::new();
     if let Some(lt) = &p.lattice {
-        let kind = match lt.kind {
-            LatticeName::Chain => LatticeKind::Chain,
-            LatticeName::Square => LatticeKind::Square,
-            LatticeName::Hexagonal => LatticeKind::Hexagonal,
-            LatticeName::SimpleCubic => LatticeKind::SimpleCubic,
-            LatticeName::Fcc => LatticeKind::Fcc,
-        };
-        if !kind.fits_dimension(D) {
+        out.push(generate_lattice(l, b, lt, &bx, radius_of, &mut rng)?);
+    }
+    if let Some(m) = &p.mixture {
+        out.push(generate_mixture(l, b, m, &bx, radius_of, &mut rng)?);
+    }
+    Ok((!out.is_empty()).then(|| out.join(", ")))
+}
+
+/// The error of a key a region is needed for, when the box gives none.
+fn region_needed(l: &Loaded, key: &str) -> ScenarioError {
+    l.error_at(
+        key,
+        "the particles need a region: give a [box] with a size (or this key)",
+    )
+}
+
+/// Places the sites of `[prepare.lattice]` (`lt`) in box `bx` into `b`; returns "N particles
+/// on a KIND lattice ...".
+fn generate_lattice<const D: usize>(
+    l: &Loaded,
+    b: &mut SystemBuilder<D>,
+    lt: &LatticeSection,
+    bx: &SimBox<D>,
+    radius_of: &[Option<f64>],
+    rng: &mut random::PrepRng,
+) -> Result<String, ScenarioError> {
+    let kind = match lt.kind {
+        LatticeName::Chain => LatticeKind::Chain,
+        LatticeName::Square => LatticeKind::Square,
+        LatticeName::Hexagonal => LatticeKind::Hexagonal,
+        LatticeName::SimpleCubic => LatticeKind::SimpleCubic,
+        LatticeName::Fcc => LatticeKind::Fcc,
+    };
+    if !kind.fits_dimension(D) {
+        return Err(l.error_at(
+            "prepare.lattice.kind",
+            format!(
+                "a {} lattice does not exist in {D}-D (2-D: chain, square, hexagonal; 3-D: chain, simple-cubic, fcc)",
+                kind.name()
+            ),
+        ));
+    }
+    let sp = species_of(l, b, lt.species.as_deref(), "prepare.lattice.species")?;
+    let r = match lt.radius.or(radius_of[sp as usize]) {
+        Some(r) => positive(l, "prepare.lattice.radius", r, "m")?,
+        None => {
             return Err(l.error_at(
-                "prepare.lattice.kind",
-                format!(
-                    "a {} lattice does not exist in {D}-D (2-D: chain, square, hexagonal; 3-D: chain, simple-cubic, fcc)",
-                    kind.name()
-                ),
+                "prepare.lattice.radius",
+                "give the lattice a radius, or its species a default radius",
             ));
         }
-        let sp = species_of(l, b, lt.species.as_deref(), "prepare.lattice.species")?;
-        let r = match lt.radius.or(radius_of[sp as usize]) {
-            Some(r) => positive(l, "prepare.lattice.radius", r, "m")?,
-            None => {
-                return Err(l.error_at(
-                    "prepare.lattice.radius",
-                    "give the lattice a radius, or its species a default radius",
-                ));
-            }
-        };
-        let spacing = positive(l, "prepare.lattice.spacing", lt.spacing.unwrap_or(2.0 * r), "m")?;
-        let finite = (0..D).all(|c| bx.lo[c].is_finite() && bx.hi[c].is_finite());
-        let counts: [usize; D] = match &lt.counts {
-            Some(v) if v.len() == D => std::array::from_fn(|c| v[c]),
-            Some(v) => {
-                return Err(l.error_at(
-                    "prepare.lattice.counts",
-                    format!(
-                        "{} values; give {D} (a chain: [n, 1{}])",
-                        v.len(),
-                        if D == 3 { ", 1" } else { "" }
-                    ),
-                ));
-            }
-            None if finite => {
-                let extent: [f64; D] = std::array::from_fn(|c| bx.hi[c] - bx.lo[c]);
-                LatticeSpec::<D>::counts_to_fill(kind, spacing, r, extent, bx.periodic)
-            }
-            None => return Err(region_needed("prepare.lattice.counts")),
-        };
-        let origin: [f64; D] = match &lt.origin {
-            Some(v) => vec_d::<D>(l, "prepare.lattice.origin", v)?,
-            None if finite => {
-                std::array::from_fn(|c| bx.lo[c] + if bx.periodic[c] { 0.5 * spacing } else { r })
-            }
-            None => return Err(region_needed("prepare.lattice.origin")),
-        };
-        let spec = LatticeSpec {
-            kind,
-            spacing_m: spacing,
-            counts,
-            origin,
-            jitter_m: lt.jitter,
-        };
-        if spec.is_empty() {
+    };
+    let spacing = positive(l, "prepare.lattice.spacing", lt.spacing.unwrap_or(2.0 * r), "m")?;
+    let finite = (0..D).all(|c| bx.lo[c].is_finite() && bx.hi[c].is_finite());
+    let counts: [usize; D] = match &lt.counts {
+        Some(v) if v.len() == D => std::array::from_fn(|c| v[c]),
+        Some(v) => {
             return Err(l.error_at(
                 "prepare.lattice.counts",
                 format!(
-                    "{counts:?}: no site fits; the box is too small for spacing {spacing} m and radius {r} m"
+                    "{} values; give {D} (a chain: [n, 1{}])",
+                    v.len(),
+                    if D == 3 { ", 1" } else { "" }
                 ),
             ));
         }
-        let sites = lattice::sites(&spec, &mut rng).map_err(|e| dem(l, "prepare.lattice", e))?;
-        let names = ["x", "y", "z"];
-        for s in &sites {
-            for c in 0..D {
-                let (lo, hi) = if bx.periodic[c] {
-                    (bx.lo[c], bx.hi[c])
-                } else {
-                    (bx.lo[c] + r, bx.hi[c] - r)
-                };
-                let tol = lt.jitter.abs() + 1e-12 * spacing;
-                if bx.lo[c].is_finite() && (s[c] < lo - tol || s[c] > hi + tol) {
-                    return Err(l.error_at(
-                        "prepare.lattice.counts",
-                        format!(
-                            "{counts:?} sites of spacing {spacing} m reach {} = {:.6e} m, outside the box {}..{} m: use fewer sites or a larger box",
-                            names[c], s[c], bx.lo[c], bx.hi[c]
-                        ),
-                    ));
-                }
-            }
-            b.add_particle(*s, [0.0; D], r, sp, None);
+        None if finite => {
+            let extent: [f64; D] = std::array::from_fn(|c| bx.hi[c] - bx.lo[c]);
+            LatticeSpec::<D>::counts_to_fill(kind, spacing, r, extent, bx.periodic)
         }
-        out.push(format!(
-            "{} particles on a {} lattice {counts:?}, spacing {spacing:e} m",
-            sites.len(),
-            kind.name()
+        None => return Err(region_needed(l, "prepare.lattice.counts")),
+    };
+    let origin: [f64; D] = match &lt.origin {
+        Some(v) => vec_d::<D>(l, "prepare.lattice.origin", v)?,
+        None if finite => std::array::from_fn(|c| bx.lo[c] + if bx.periodic[c] { 0.5 * spacing } else { r }),
+        None => return Err(region_needed(l, "prepare.lattice.origin")),
+    };
+    let spec = LatticeSpec {
+        kind,
+        spacing_m: spacing,
+        counts,
+        origin,
+        jitter_m: lt.jitter,
+    };
+    if spec.is_empty() {
+        return Err(l.error_at(
+            "prepare.lattice.counts",
+            format!(
+                "{counts:?}: no site fits; the box is too small for spacing {spacing} m and radius {r} m"
+            ),
         ));
     }
-    if let Some(m) = &p.mixture {
-        let lo = match &m.lo {
-            Some(v) => vec_d::<D>(l, "prepare.mixture.lo", v)?,
-            None => bx.lo,
-        };
-        let hi = match &m.hi {
-            Some(v) => vec_d::<D>(l, "prepare.mixture.hi", v)?,
-            None => bx.hi,
-        };
-        if (0..D).any(|c| !(lo[c].is_finite() && hi[c].is_finite())) {
-            return Err(region_needed("prepare.mixture.hi"));
+    let sites = lattice::sites(&spec, rng).map_err(|e| dem(l, "prepare.lattice", e))?;
+    let names = ["x", "y", "z"];
+    for s in &sites {
+        for c in 0..D {
+            let (lo, hi) = if bx.periodic[c] {
+                (bx.lo[c], bx.hi[c])
+            } else {
+                (bx.lo[c] + r, bx.hi[c] - r)
+            };
+            let tol = lt.jitter.abs() + 1e-12 * spacing;
+            if bx.lo[c].is_finite() && (s[c] < lo - tol || s[c] > hi + tol) {
+                return Err(l.error_at(
+                    "prepare.lattice.counts",
+                    format!(
+                        "{counts:?} sites of spacing {spacing} m reach {} = {:.6e} m, outside the box {}..{} m: use fewer sites or a larger box",
+                        names[c], s[c], bx.lo[c], bx.hi[c]
+                    ),
+                ));
+            }
         }
-        let mut components = Vec::new();
-        if m.components.is_empty() {
-            return Err(l.error_at(
-                "prepare.mixture.components",
-                "a mixture needs at least one [[prepare.mixture.components]]",
-            ));
-        }
-        for (k, c) in m.components.iter().enumerate() {
-            let key = format!("prepare.mixture.components.{k}");
-            let sp = species_of(l, b, c.species.as_deref(), &format!("{key}.species"))?;
-            let radius = match (c.radius, c.radius_min, c.radius_max, c.radius_mean, c.radius_std) {
-                (r, None, None, None, None) => match r.or(radius_of[sp as usize]) {
-                    Some(r) => RadiusDist::Fixed(r),
-                    None => {
-                        return Err(l.error_at(
-                            &format!("{key}.radius"),
-                            "give a radius (or radius_min/radius_max, or radius_mean/radius_std), or the species a default radius",
-                        ));
-                    }
-                },
-                (None, Some(min), Some(max), None, None) => RadiusDist::Uniform { min, max },
-                (None, None, None, Some(mean), Some(std)) => RadiusDist::Normal { mean, std },
-                _ => {
+        b.add_particle(*s, [0.0; D], r, sp, None);
+    }
+    Ok(format!(
+        "{} particles on a {} lattice {counts:?}, spacing {spacing:e} m",
+        sites.len(),
+        kind.name()
+    ))
+}
+
+/// Places the particles of `[prepare.mixture]` (`m`) at random in its region (default: box
+/// `bx`) around those already in `b`; returns "N particles by random placement ...".
+fn generate_mixture<const D: usize>(
+    l: &Loaded,
+    b: &mut SystemBuilder<D>,
+    m: &MixtureSection,
+    bx: &SimBox<D>,
+    radius_of: &[Option<f64>],
+    rng: &mut random::PrepRng,
+) -> Result<String, ScenarioError> {
+    let lo = match &m.lo {
+        Some(v) => vec_d::<D>(l, "prepare.mixture.lo", v)?,
+        None => bx.lo,
+    };
+    let hi = match &m.hi {
+        Some(v) => vec_d::<D>(l, "prepare.mixture.hi", v)?,
+        None => bx.hi,
+    };
+    if (0..D).any(|c| !(lo[c].is_finite() && hi[c].is_finite())) {
+        return Err(region_needed(l, "prepare.mixture.hi"));
+    }
+    let mut components = Vec::new();
+    if m.components.is_empty() {
+        return Err(l.error_at(
+            "prepare.mixture.components",
+            "a mixture needs at least one [[prepare.mixture.components]]",
+        ));
+    }
+    for (k, c) in m.components.iter().enumerate() {
+        let key = format!("prepare.mixture.components.{k}");
+        let sp = species_of(l, b, c.species.as_deref(), &format!("{key}.species"))?;
+        let radius = match (c.radius, c.radius_min, c.radius_max, c.radius_mean, c.radius_std) {
+            (r, None, None, None, None) => match r.or(radius_of[sp as usize]) {
+                Some(r) => RadiusDist::Fixed(r),
+                None => {
                     return Err(l.error_at(
                         &format!("{key}.radius"),
-                        "give one of: radius; radius_min and radius_max (uniform); radius_mean and radius_std (normal)",
+                        "give a radius (or radius_min/radius_max, or radius_mean/radius_std), or the species a default radius",
                     ));
                 }
-            };
-            components.push(Component {
-                species: sp,
-                shape: b.species()[sp as usize].shape,
-                radius,
-                fraction: c.fraction,
-            });
-        }
-        let amount = match (m.count, m.packing_fraction) {
-            (Some(n), None) => Amount::Count(n),
-            (None, Some(f)) => Amount::PackingFraction(f),
+            },
+            (None, Some(min), Some(max), None, None) => RadiusDist::Uniform { min, max },
+            (None, None, None, Some(mean), Some(std)) => RadiusDist::Normal { mean, std },
             _ => {
                 return Err(l.error_at(
-                    "prepare.mixture.count",
-                    "give count (particles) or packing_fraction (of the region), one of them",
+                    &format!("{key}.radius"),
+                    "give one of: radius; radius_min and radius_max (uniform); radius_mean and radius_std (normal)",
                 ));
             }
         };
-        let spec = MixtureSpec {
-            components,
-            basis: match m.basis {
-                BasisName::Number => RatioBasis::Number,
-                BasisName::Volume => RatioBasis::Volume,
-                BasisName::Area => RatioBasis::Area,
-            },
-            amount,
-            lo,
-            hi,
-            periodic: bx.periodic,
-            gap_m: m.gap,
-            max_attempts: m.max_attempts,
-        };
-        spec.validate().map_err(|e| mixture_error(l, e))?;
-        let pp = b.particles();
-        let existing: Vec<([f64; D], f64)> = (0..pp.len()).map(|i| (pp.position(i), pp.radius[i])).collect();
-        let placed = mixture::insert(&spec, &existing, &mut rng).map_err(|e| mixture_error(l, e))?;
-        for q in &placed {
-            b.add_particle(q.pos, [0.0; D], q.radius, q.species, None);
-        }
-        out.push(format!(
-            "{} particles by random placement ({} fractions by {})",
-            placed.len(),
-            m.components.len(),
-            m.basis.name()
-        ));
+        components.push(Component {
+            species: sp,
+            shape: b.species()[sp as usize].shape,
+            radius,
+            fraction: c.fraction,
+        });
     }
-    Ok((!out.is_empty()).then(|| out.join(", ")))
+    let amount = match (m.count, m.packing_fraction) {
+        (Some(n), None) => Amount::Count(n),
+        (None, Some(f)) => Amount::PackingFraction(f),
+        _ => {
+            return Err(l.error_at(
+                "prepare.mixture.count",
+                "give count (particles) or packing_fraction (of the region), one of them",
+            ));
+        }
+    };
+    let spec = MixtureSpec {
+        components,
+        basis: match m.basis {
+            BasisName::Number => RatioBasis::Number,
+            BasisName::Volume => RatioBasis::Volume,
+            BasisName::Area => RatioBasis::Area,
+        },
+        amount,
+        lo,
+        hi,
+        periodic: bx.periodic,
+        gap_m: m.gap,
+        max_attempts: m.max_attempts,
+    };
+    spec.validate().map_err(|e| mixture_error(l, e))?;
+    let pp = b.particles();
+    let existing: Vec<([f64; D], f64)> = (0..pp.len()).map(|i| (pp.position(i), pp.radius[i])).collect();
+    let placed = mixture::insert(&spec, &existing, rng).map_err(|e| mixture_error(l, e))?;
+    for q in &placed {
+        b.add_particle(q.pos, [0.0; D], q.radius, q.species, None);
+    }
+    Ok(format!(
+        "{} particles by random placement ({} fractions by {})",
+        placed.len(),
+        m.components.len(),
+        m.basis.name()
+    ))
 }
 
 fn mixture_error(l: &Loaded, e: DemError) -> ScenarioError {
