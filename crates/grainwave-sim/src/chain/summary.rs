@@ -240,83 +240,19 @@ pub fn build(o: &Outcome) -> Summary {
     let clear = peak_velocity
         .is_some_and(|v| v > plan.loaded.scenario.measure.arrival_threshold * plan.spec.excitation.speed());
     let theory = theory::report(&plan.spec, &o.layout, peak_velocity, peak_force);
-    let (speed_m_per_s, speed_stderr, speed_method, note) = match (&peak_fit, &arrival_fit, clear) {
-        (Ok(f), _, true) => (Some(f.slope), Some(f.slope_stderr), Some("peak"), None),
-        (Err(_), _, true) if front_fit.is_ok() => {
-            let f = front_fit.as_ref().unwrap();
-            (
-                Some(f.slope),
-                Some(f.slope_stderr),
-                Some("front"),
-                Some(format!(
-                    "the front rises monotonically (no velocity peaks): speed from the crossings of {} × the excitation speed",
-                    plan.loaded.scenario.measure.front_level
-                )),
-            )
-        }
-        (Err(_), Ok(f), true) => (
-            Some(f.slope),
-            Some(f.slope_stderr),
-            Some("arrival"),
-            Some("the front rises monotonically and never reaches measure.front_level: speed from threshold arrivals".into()),
-        ),
-        (Err(e), _, _) if !all_arrived => (None, None, None, Some(e.clone())),
-        _ => (None, None, None, Some("no clear front: the velocities in the window stay below the arrival threshold".into())),
+    let fits = Fits {
+        peak: &peak_fit,
+        arrival: &arrival_fit,
+        front: &front_fit,
     };
-    let piston = matches!(
-        plan.spec.excitation,
-        grainwave_dem::chain::Excitation::Piston { .. }
-    );
-    let mut candidates = vec![
-        (
-            "discrete_speed_from_velocity",
-            theory.discrete_speed_from_velocity_m_per_s,
-        ),
-        ("precompressed_speed", theory.precompressed_speed_m_per_s),
-        ("gap_model_speed", theory.gap_model_speed_m_per_s),
-        ("shock_speed", theory.shock_speed_m_per_s),
-        ("sound_speed", theory.sound_speed_m_per_s),
-    ];
-    if piston {
-        // a piston drives a shock: compare with Rankine–Hugoniot first
-        candidates.rotate_left(3);
-    }
-    if matches!(
-        plan.spec.model,
-        grainwave_dem::contact::NormalModel::PowerLaw { .. }
-    ) {
-        // the power law has no discrete constants: Nesterenko's long-wave speed for its n
-        // (the discrete chain runs ~2 % slower at n = 2, theory.md)
-        candidates.push((
-            "nesterenko_speed_from_velocity",
-            theory.nesterenko_speed_from_velocity_m_per_s,
-        ));
-    }
-    let (theory_name, theory_speed) = candidates
-        .into_iter()
-        .find_map(|(n, v)| v.map(|v| (Some(n.to_string()), Some(v))))
-        .unwrap_or((None, None));
+    let (speed_m_per_s, speed_stderr, speed_method, note) = measured_speed(o, &fits, clear, all_arrived);
+    let (theory_name, theory_speed) = compared_theory(o, &theory);
     let relative_difference = match (speed_m_per_s, theory_speed) {
         (Some(m), Some(t)) => Some(m / t - 1.0),
         _ => None,
     };
-    let released: Vec<f64> = o.events.events.iter().filter_map(|e| e.duration_s()).collect();
-    let first = o.events.events.first();
-    let body = |b: Body| match b {
-        Body::Particle(i) => format!("particle {i}"),
-        Body::Wall(w) => format!(
-            "wall {}",
-            sys.walls.get(w).map(|w| w.name.as_str()).unwrap_or("?")
-        ),
-    };
-    let r_min = plan.spec.radii.iter().copied().fold(f64::INFINITY, f64::min);
-    let max_ov = o
-        .events
-        .events
-        .iter()
-        .map(|e| e.max_overlap_m)
-        .fold(0.0, f64::max);
-    let ratio = max_ov / r_min;
+    let contacts = contacts_summary(o);
+    let ratio = contacts.max_overlap_ratio;
     let hertz = o
         .layout
         .pair_coeff
@@ -393,18 +329,126 @@ pub fn build(o: &Outcome) -> Summary {
             grainwave_dem::chain::Excitation::Piston { velocity_m_s } => Some(velocity_m_s),
             _ => None,
         },
-        contacts: ContactsSummary {
-            events: o.events.events.len(),
-            mean_duration_s: mean(released.iter().copied()),
-            first_duration_s: first.and_then(|e| e.duration_s()),
-            first_max_overlap_m: first.map(|e| e.max_overlap_m),
-            first_max_force_n: first.map(|e| e.max_force_n),
-            first_bodies: first.map(|e| [body(e.a), body(e.b)]),
-            max_overlap_ratio: ratio,
-        },
+        contacts,
         theory,
         timestep_check: None,
         warnings,
         provenance: prov,
+    }
+}
+
+/// The three speed fits of the window: first velocity peaks, threshold arrivals and
+/// crossings of `measure.front_level`.
+struct Fits<'a> {
+    peak: &'a Result<fit::LineFit, String>,
+    arrival: &'a Result<fit::LineFit, String>,
+    front: &'a Result<fit::LineFit, String>,
+}
+
+/// The measured speed, its standard error, the method that gave it and a note (why it is
+/// missing, or how a monotone front was timed); `clear`: the front rose above the arrival
+/// threshold; `all_arrived`: it reached every bead of the window.
+#[allow(clippy::type_complexity)]
+fn measured_speed(
+    o: &Outcome,
+    fits: &Fits,
+    clear: bool,
+    all_arrived: bool,
+) -> (Option<f64>, Option<f64>, Option<&'static str>, Option<String>) {
+    let plan = &o.plan;
+    match (fits.peak, fits.arrival, clear) {
+        (Ok(f), _, true) => (Some(f.slope), Some(f.slope_stderr), Some("peak"), None),
+        (Err(_), _, true) if fits.front.is_ok() => {
+            let f = fits.front.as_ref().unwrap();
+            (
+                Some(f.slope),
+                Some(f.slope_stderr),
+                Some("front"),
+                Some(format!(
+                    "the front rises monotonically (no velocity peaks): speed from the crossings of {} × the excitation speed",
+                    plan.loaded.scenario.measure.front_level
+                )),
+            )
+        }
+        (Err(_), Ok(f), true) => (
+            Some(f.slope),
+            Some(f.slope_stderr),
+            Some("arrival"),
+            Some("the front rises monotonically and never reaches measure.front_level: speed from threshold arrivals".into()),
+        ),
+        (Err(e), _, _) if !all_arrived => (None, None, None, Some(e.clone())),
+        _ => (None, None, None, Some("no clear front: the velocities in the window stay below the arrival threshold".into())),
+    }
+}
+
+/// The theory the measured speed is compared with (the first of the candidates that has a
+/// value; a piston compares with the shock speed first) and its speed [m/s].
+fn compared_theory(o: &Outcome, theory: &TheorySummary) -> (Option<String>, Option<f64>) {
+    let plan = &o.plan;
+    let piston = matches!(
+        plan.spec.excitation,
+        grainwave_dem::chain::Excitation::Piston { .. }
+    );
+    let mut candidates = vec![
+        (
+            "discrete_speed_from_velocity",
+            theory.discrete_speed_from_velocity_m_per_s,
+        ),
+        ("precompressed_speed", theory.precompressed_speed_m_per_s),
+        ("gap_model_speed", theory.gap_model_speed_m_per_s),
+        ("shock_speed", theory.shock_speed_m_per_s),
+        ("sound_speed", theory.sound_speed_m_per_s),
+    ];
+    if piston {
+        // a piston drives a shock: compare with Rankine–Hugoniot first
+        candidates.rotate_left(3);
+    }
+    if matches!(
+        plan.spec.model,
+        grainwave_dem::contact::NormalModel::PowerLaw { .. }
+    ) {
+        // the power law has no discrete constants: Nesterenko's long-wave speed for its n
+        // (the discrete chain runs ~2 % slower at n = 2, theory.md)
+        candidates.push((
+            "nesterenko_speed_from_velocity",
+            theory.nesterenko_speed_from_velocity_m_per_s,
+        ));
+    }
+    candidates
+        .into_iter()
+        .find_map(|(n, v)| v.map(|v| (Some(n.to_string()), Some(v))))
+        .unwrap_or((None, None))
+}
+
+/// The contact events: counts, durations, the first contact and the largest overlap over
+/// the smallest radius.
+fn contacts_summary(o: &Outcome) -> ContactsSummary {
+    let plan = &o.plan;
+    let sys = &o.system;
+    let released: Vec<f64> = o.events.events.iter().filter_map(|e| e.duration_s()).collect();
+    let first = o.events.events.first();
+    let body = |b: Body| match b {
+        Body::Particle(i) => format!("particle {i}"),
+        Body::Wall(w) => format!(
+            "wall {}",
+            sys.walls.get(w).map(|w| w.name.as_str()).unwrap_or("?")
+        ),
+    };
+    let r_min = plan.spec.radii.iter().copied().fold(f64::INFINITY, f64::min);
+    let max_ov = o
+        .events
+        .events
+        .iter()
+        .map(|e| e.max_overlap_m)
+        .fold(0.0, f64::max);
+    let ratio = max_ov / r_min;
+    ContactsSummary {
+        events: o.events.events.len(),
+        mean_duration_s: mean(released.iter().copied()),
+        first_duration_s: first.and_then(|e| e.duration_s()),
+        first_max_overlap_m: first.map(|e| e.max_overlap_m),
+        first_max_force_n: first.map(|e| e.max_force_n),
+        first_bodies: first.map(|e| [body(e.a), body(e.b)]),
+        max_overlap_ratio: ratio,
     }
 }
