@@ -545,6 +545,18 @@ fn key_table_covers_the_schema() {
         "",
         &mut found,
     );
+    // the power law's exponent (written only for that law)
+    let power = FULL.replace(
+        "model = \"linear\"\nstiffness = 1000.0",
+        "model = \"power-law\"\nexponent = 2.0\nstiffness = 1000.0",
+    );
+    assert_ne!(power, FULL);
+    let l = scenario::load_str("full.toml", &power, &[]).expect("the power-law variant parses");
+    paths(
+        &toml::Value::Table(l.scenario.to_toml().parse().unwrap()),
+        "",
+        &mut found,
+    );
     let l = scenario::load_str("full2d.toml", FULL_2D, &[]).expect("the 2-D example parses");
     let text = l.scenario.to_toml();
     assert!(!text.starts_with("# could not"), "{text}");
