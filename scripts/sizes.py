@@ -85,8 +85,8 @@ def main():
     missing = 0
     for rel, fn, n in rows:
         what = f"{rel}: {fn}" if fn else rel
-        key = f"`{rel}`" + (f" `{fn.split(' ')[0]}`" if fn else "")
-        listed = key in doc
+        name = f"`{fn.split(' ')[0]}`" if fn else "(file)"
+        listed = any(f"`{rel}`" in l and name in l for l in doc.splitlines() if l.startswith("|"))
         missing += not listed
         print(f"{n:5d}  {what}{'' if listed else '   (no reason in docs/developing.md)'}")
     if "--check" in sys.argv and missing:

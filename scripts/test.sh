@@ -26,6 +26,11 @@ esac
 if [ "$what" != --python ]; then
   echo "== cargo test --workspace --locked --release"
   cargo test --workspace --locked --release
+  # files over ~600 lines and functions over ~150 need their reason in docs/developing.md
+  if command -v python3 >/dev/null 2>&1; then
+    echo "== scripts/sizes.py --check"
+    python3 scripts/sizes.py --check >/dev/null || { python3 scripts/sizes.py | grep "no reason"; exit 1; }
+  fi
 fi
 [ "$what" = --rust ] && exit 0
 
