@@ -36,8 +36,23 @@ enum TimeKind {
     Clock,
 }
 
-/// Parses the text of a PicoLog CSV.
-pub fn parse(path: &Path, content: &str, start_time: Option<f64>, mtime: Option<f64>) -> Result<PressureLog> {
+/// The header and data rows of a PicoLog CSV, before the time column is interpreted.
+struct Table {
+    /// line of the header row
+    hl: usize,
+    /// decimal comma allowed (the delimiter is not `,`)
+    comma: bool,
+    /// column names without their units
+    names: Vec<String>,
+    /// unit of each column (from the names or the unit row; empty when none)
+    unit_txt: Vec<String>,
+    /// data rows with their line numbers
+    rows: Vec<(usize, Vec<String>)>,
+}
+
+/// Reads the header row, the optional unit row and the data rows, checking the column
+/// counts and that there are at least two data rows.
+fn read_table(path: &Path, content: &str) -> Result<Table> {
     let mut lines = content
         .lines()
         .enumerate()
@@ -82,7 +97,7 @@ pub fn parse(path: &Path, content: &str, start_time: Option<f64>, mtime: Option<
             None => n.trim().to_string(),
         }
     };
-    let mut names: Vec<String> = names_raw.iter().map(|n| strip_unit(n)).collect();
+    let names: Vec<String> = names_raw.iter().map(|n| strip_unit(n)).collect();
     let mut rows: Vec<(usize, Vec<String>)> = Vec::new();
     let mut first = true;
     for (ln, l) in lines {
@@ -121,6 +136,27 @@ pub fn parse(path: &Path, content: &str, start_time: Option<f64>, mtime: Option<
             "the log may be empty or truncated",
         ));
     }
+    Ok(Table {
+        hl,
+        comma,
+        names,
+        unit_txt,
+        rows,
+    })
+}
+
+/// Finds the time column (a `Date` column followed by a `Time` column are combined) and
+/// how its values are written, from the first data row. Returns the date column, the time
+/// column and the kind of time.
+fn time_kind(path: &Path, tb: &Table) -> Result<(Option<usize>, usize, TimeKind)> {
+    let Table {
+        hl,
+        comma,
+        names,
+        unit_txt,
+        rows,
+    } = tb;
+    let (hl, comma) = (*hl, *comma);
     // a Date column followed by a Time column: combine
     let mut date_col: Option<usize> = None;
     let mut time_col = 0;
@@ -172,6 +208,20 @@ pub fn parse(path: &Path, content: &str, start_time: Option<f64>, mtime: Option<
             "e.g. 0.1, 2026-03-01 10:00:00.1 or 10:00:00.1",
         ));
     };
+    Ok((date_col, time_col, kind))
+}
+
+/// Parses the text of a PicoLog CSV.
+pub fn parse(path: &Path, content: &str, start_time: Option<f64>, mtime: Option<f64>) -> Result<PressureLog> {
+    let tb = read_table(path, content)?;
+    let (date_col, time_col, kind) = time_kind(path, &tb)?;
+    let Table {
+        comma,
+        mut names,
+        mut unit_txt,
+        rows,
+        ..
+    } = tb;
     let first_data_col = time_col + 1;
     let mut t = Vec::with_capacity(rows.len());
     let mut values: Vec<Vec<f64>> = vec![Vec::with_capacity(rows.len()); names.len() - first_data_col];
