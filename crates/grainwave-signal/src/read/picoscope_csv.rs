@@ -44,10 +44,25 @@ pub fn read(path: &Path, bytes: &[u8], default_unit: &str) -> Result<SensorRecor
     parse(path, &content, default_unit)
 }
 
-/// Parses the text of a PicoScope export (`path` is used in messages).
-pub fn parse(path: &Path, content: &str, default_unit: &str) -> Result<SensorRecord> {
-    let mut lines = content.lines().enumerate().map(|(i, l)| (i + 1, l));
-    let err = |line: Option<usize>, m: String| SignalError::file(path, line, m);
+/// The name row and the optional unit row of a PicoScope export.
+struct Header<'a> {
+    /// line of the name row
+    name_line: usize,
+    /// the delimiter sniffed from the name row
+    delim: char,
+    /// decimal comma allowed (the delimiter is not `,`)
+    comma_decimal: bool,
+    /// column names
+    names: Vec<String>,
+    /// unit of each column as written (empty when none)
+    unit_texts: Vec<String>,
+    /// the first data row when there is no unit row
+    pending: Option<(usize, &'a str)>,
+}
+
+/// Reads the name row and the unit row (optional: units may sit in the names as
+/// `Time (ms)`) from `lines`, leaving it at the first data row (or past it, in `pending`).
+fn read_header<'a>(path: &Path, lines: &mut impl Iterator<Item = (usize, &'a str)>) -> Result<Header<'a>> {
     // name row: first non-empty line
     let (name_line, names_row) = loop {
         match lines.next() {
@@ -87,7 +102,6 @@ pub fn parse(path: &Path, content: &str, default_unit: &str) -> Result<SensorRec
             "a PicoScope export starts with a name row and a unit row; the units tell the time scale",
         ));
     }
-    // unit row (optional: units may sit in the names as `Time (ms)`)
     let mut pending: Option<(usize, &str)> = None;
     let mut unit_texts: Vec<String> = names
         .iter()
@@ -124,17 +138,26 @@ pub fn parse(path: &Path, content: &str, default_unit: &str) -> Result<SensorRec
         }
         break;
     }
-    let time_unit = units::normalize(&unit_texts[0]);
+    Ok(Header {
+        name_line,
+        delim,
+        comma_decimal,
+        names,
+        unit_texts,
+        pending,
+    })
+}
+
+/// The unit of the time column: an error for a spectrum or a unit that is not a time.
+fn time_unit(path: &Path, name_line: usize, unit_text: &str) -> Result<units::Unit> {
+    let time_unit = units::normalize(unit_text);
     match time_unit.quantity {
         Quantity::Time => {}
         Quantity::Frequency => {
             return Err(SignalError::file_help(
                 path,
                 Some(name_line + 1),
-                format!(
-                    "the first column is in `{}`: this is a spectrum, not a time record",
-                    unit_texts[0]
-                ),
+                format!("the first column is in `{unit_text}`: this is a spectrum, not a time record"),
                 "export the time-domain view from PicoScope",
             ));
         }
@@ -142,11 +165,66 @@ pub fn parse(path: &Path, content: &str, default_unit: &str) -> Result<SensorRec
             return Err(SignalError::file_help(
                 path,
                 Some(name_line + 1),
-                format!("the first column's unit `{}` is not a time unit", unit_texts[0]),
+                format!("the first column's unit `{unit_text}` is not a time unit"),
                 "the unit row must give the time unit, e.g. (s), (ms), (µs) or (ns)",
             ));
         }
     }
+    Ok(time_unit)
+}
+
+/// Replaces the over-range samples of each channel by the channel's largest finite
+/// magnitude, with the sign of the marker; returns the count per channel.
+fn fill_over_range(
+    path: &Path,
+    names: &[String],
+    ch: &mut [Vec<f64>],
+    over: &[Vec<(usize, bool)>],
+    n: usize,
+) -> Result<Vec<usize>> {
+    let k = ch.len();
+    let err = |line: Option<usize>, m: String| SignalError::file(path, line, m);
+    let mut over_count = vec![0; k];
+    for j in 0..k {
+        if over[j].is_empty() {
+            continue;
+        }
+        let mut finite = vec![true; n];
+        for &(i, _) in &over[j] {
+            finite[i] = false;
+        }
+        let rail = (0..n)
+            .filter(|&i| finite[i])
+            .map(|i| ch[j][i].abs())
+            .fold(0.0f64, f64::max);
+        if rail == 0.0 {
+            return Err(err(
+                None,
+                format!("channel `{}` is over range in every sample", names[j + 1]),
+            ));
+        }
+        for &(i, pos) in &over[j] {
+            ch[j][i] = if pos { rail } else { -rail };
+        }
+        over_count[j] = over[j].len();
+    }
+    Ok(over_count)
+}
+
+/// Parses the text of a PicoScope export (`path` is used in messages).
+pub fn parse(path: &Path, content: &str, default_unit: &str) -> Result<SensorRecord> {
+    let mut lines = content.lines().enumerate().map(|(i, l)| (i + 1, l));
+    let err = |line: Option<usize>, m: String| SignalError::file(path, line, m);
+    let Header {
+        name_line,
+        delim,
+        comma_decimal,
+        names,
+        unit_texts,
+        pending,
+    } = read_header(path, &mut lines)?;
+    let mut cells = Vec::new();
+    let time_unit = time_unit(path, name_line, &unit_texts[0])?;
     let k = names.len() - 1;
     let chan_units: Vec<units::Unit> = unit_texts[1..]
         .iter()
@@ -216,31 +294,7 @@ pub fn parse(path: &Path, content: &str, default_unit: &str) -> Result<SensorRec
             "the file may be truncated or hold only the header",
         ));
     }
-    // over-range samples: the channel's largest finite magnitude, with the sign of the marker
-    let mut over_count = vec![0; k];
-    for j in 0..k {
-        if over[j].is_empty() {
-            continue;
-        }
-        let mut finite = vec![true; n];
-        for &(i, _) in &over[j] {
-            finite[i] = false;
-        }
-        let rail = (0..n)
-            .filter(|&i| finite[i])
-            .map(|i| ch[j][i].abs())
-            .fold(0.0f64, f64::max);
-        if rail == 0.0 {
-            return Err(err(
-                None,
-                format!("channel `{}` is over range in every sample", names[j + 1]),
-            ));
-        }
-        for &(i, pos) in &over[j] {
-            ch[j][i] = if pos { rail } else { -rail };
-        }
-        over_count[j] = over[j].len();
-    }
+    let over_count = fill_over_range(path, &names, &mut ch, &over, n)?;
     check_time_column(path, &t, &line_of)?;
     let dt = (t[n - 1] - t[0]) / (n - 1) as f64;
     let n_pre = ((-t[0] / dt).round().max(0.0) as usize).min(n);
