@@ -6,18 +6,31 @@ use crate::error::{Result, SignalError};
 use crate::filter::FilterKind;
 use std::path::Path;
 
+/// The error of a key out of range, named with the file, its line and the key.
+fn reject(path: &Path, text: &str, key: &str, msg: String, help: &str) -> Result<()> {
+    Err(SignalError::config(
+        path,
+        line_of_key(text, key),
+        key,
+        msg,
+        Some(help.to_string()),
+    ))
+}
+
 impl TofConfig {
     /// Range and consistency checks. `text` (the file, or empty for flags) gives line numbers.
     pub fn validate(&self, path: &Path, text: &str) -> Result<()> {
-        let bad = |key: &str, msg: String, help: &str| {
-            Err(SignalError::config(
-                path,
-                line_of_key(text, key),
-                key,
-                msg,
-                Some(help.to_string()),
-            ))
-        };
+        self.validate_sensors(path, text)?;
+        self.validate_filter(path, text)?;
+        self.validate_picker(path, text)?;
+        self.validate_fit(path, text)?;
+        self.validate_select(path, text)?;
+        self.pressure.validate(path, text)
+    }
+
+    /// The checks of `[sensors]`.
+    fn validate_sensors(&self, path: &Path, text: &str) -> Result<()> {
+        let bad = |key: &str, msg: String, help: &str| reject(path, text, key, msg, help);
         let s = &self.sensors;
         if !(s.channels.is_empty() || s.channels.len() == 2) {
             return bad(
@@ -70,6 +83,12 @@ impl TofConfig {
                 "e.g. \"V\" or \"mV\"",
             );
         }
+        Ok(())
+    }
+
+    /// The checks of `[filter]`.
+    fn validate_filter(&self, path: &Path, text: &str) -> Result<()> {
+        let bad = |key: &str, msg: String, help: &str| reject(path, text, key, msg, help);
         let f = &self.filter;
         if f.kind != FilterKind::None {
             if !(1..=24).contains(&f.order) {
@@ -101,6 +120,12 @@ impl TofConfig {
                 _ => {}
             }
         }
+        Ok(())
+    }
+
+    /// The checks of `[picker]`.
+    fn validate_picker(&self, path: &Path, text: &str) -> Result<()> {
+        let bad = |key: &str, msg: String, help: &str| reject(path, text, key, msg, help);
         let p = &self.picker;
         if !(p.fraction > 0.0 && p.fraction < 1.0) {
             return bad(
@@ -165,6 +190,12 @@ impl TofConfig {
                 "at least 2 (3 is typical)",
             );
         }
+        Ok(())
+    }
+
+    /// The checks of `[fit]`.
+    fn validate_fit(&self, path: &Path, text: &str) -> Result<()> {
+        let bad = |key: &str, msg: String, help: &str| reject(path, text, key, msg, help);
         let ft = &self.fit;
         if !(ft.confidence > 0.0 && ft.confidence < 1.0) {
             return bad(
@@ -209,6 +240,12 @@ impl TofConfig {
                 );
             }
         }
+        Ok(())
+    }
+
+    /// The checks of `[select]`.
+    fn validate_select(&self, path: &Path, text: &str) -> Result<()> {
+        let bad = |key: &str, msg: String, help: &str| reject(path, text, key, msg, help);
         if self.select.every == 0 {
             return bad(
                 "select.every",
@@ -243,6 +280,6 @@ impl TofConfig {
                 );
             }
         }
-        self.pressure.validate(path, text)
+        Ok(())
     }
 }
