@@ -284,6 +284,119 @@ struct Found {
     pair: [usize; 2],
 }
 
+/// Conditions both channels of `pair` into `sc.out`: the baseline (mean of the noise
+/// window) subtracted, the filter, then the polarity; returns each channel's noise σ.
+fn condition(
+    rec: &SensorRecord,
+    cfg: &TofConfig,
+    path: &Path,
+    filt: Option<&dyn filter::Filter>,
+    noise: &std::ops::Range<usize>,
+    pair: [usize; 2],
+    sc: &mut Scratch,
+) -> Result<[f64; 2]> {
+    // baseline (mean of the noise window), filter, polarity
+    let raw = [&rec.channels[pair[0]], &rec.channels[pair[1]]];
+    let base = raw.map(|r| {
+        if cfg.filter.baseline == Baseline::Pretrigger && noise.end > noise.start {
+            r[noise.clone()].iter().sum::<f64>() / noise.len() as f64
+        } else {
+            0.0
+        }
+    });
+    let [oa, ob] = &mut sc.out;
+    match filt {
+        Some(f) => f
+            .apply_pair(raw[0], base[0], raw[1], base[1], [oa, ob], &mut sc.work)
+            .map_err(|e| SignalError::file(path, None, e.to_string()))?,
+        None => {
+            for (o, (r, b)) in [oa, ob].into_iter().zip(raw.iter().zip(base)) {
+                o.clear();
+                o.extend(r.iter().map(|v| v - b));
+            }
+        }
+    }
+    let mut sigma = [0.0; 2];
+    for (k, out) in sc.out.iter_mut().enumerate() {
+        match cfg.sensors.polarity {
+            Polarity::Positive => {}
+            Polarity::Negative => out.iter_mut().for_each(|v| *v = -*v),
+            Polarity::Absolute => out.iter_mut().for_each(|v| *v = v.abs()),
+        }
+        if noise.len() > 1 {
+            let w = &out[noise.clone()];
+            let m = w.iter().sum::<f64>() / w.len() as f64;
+            sigma[k] = (w.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (w.len() - 1) as f64).sqrt();
+        }
+    }
+    Ok(sigma)
+}
+
+/// Flags a clipped channel of `pair`; a clipped first pulse gets its peak time from the
+/// middle of the clipped run of raw samples.
+fn mark_clipped(
+    rec: &SensorRecord,
+    cfg: &TofConfig,
+    pair: [usize; 2],
+    pulses: &mut [Option<Pulse>; 2],
+) -> Vec<Flag> {
+    let mut flags = Vec::new();
+    for (k, &ci) in pair.iter().enumerate() {
+        if saturated(
+            &rec.channels[ci],
+            rec.over_range[ci],
+            cfg.picker.saturation_samples,
+        ) {
+            flags.push(if k == 0 {
+                Flag::SaturatedA
+            } else {
+                Flag::SaturatedB
+            });
+            if let Some(p) = pulses[k].as_mut()
+                && let Some(mid) = clipped_peak(&rec.channels[ci], rec.over_range[ci], p.index, cfg)
+            {
+                p.refined_index = mid;
+            }
+        }
+    }
+    flags
+}
+
+/// The first pulses' peaks in m/s² (thesis eq. 3.7: heights converted with each sensor's
+/// sensitivity), or in the channel unit without a sensitivity; returns them and the unit.
+fn peaks(
+    rec: &SensorRecord,
+    cfg: &TofConfig,
+    pair: [usize; 2],
+    pulses: &[Option<Pulse>; 2],
+) -> ([Option<f64>; 2], String) {
+    let sens = &cfg.sensors.sensitivity_v_per_m_s2;
+    let mut unit = rec.units[pair[0]].clone();
+    let mut peaks = [None, None];
+    for k in 0..2 {
+        let Some(p) = pulses[k] else { continue };
+        let s = match sens.len() {
+            0 => None,
+            1 => Some(sens[0]),
+            _ => Some(sens[k]),
+        };
+        let u = rec.units[pair[k]].as_str();
+        peaks[k] = Some(match (u, s) {
+            ("V", Some(s)) => {
+                unit = "m/s^2".into();
+                p.value / s
+            }
+            _ => {
+                unit = u.to_string();
+                p.value
+            }
+        });
+    }
+    (peaks, unit)
+}
+
+/// The analysis of one record behind [`analyze`] and [`analyze_result`], with the
+/// conditioned traces left in `sc.out`.
 fn core(rec: &SensorRecord, cfg: &TofConfig, path: &Path, sc: &mut Scratch) -> Result<Found> {
     let pair = channel_pair(rec, cfg, path)?;
     let dist = distance(rec, cfg, pair, path)?;
@@ -312,40 +425,7 @@ fn core(rec: &SensorRecord, cfg: &TofConfig, path: &Path, sc: &mut Scratch) -> R
             "check [picker] search_window_s against the record's time axis",
         ));
     }
-    // baseline (mean of the noise window), filter, polarity
-    let raw = [&rec.channels[pair[0]], &rec.channels[pair[1]]];
-    let base = raw.map(|r| {
-        if cfg.filter.baseline == Baseline::Pretrigger && noise.end > noise.start {
-            r[noise.clone()].iter().sum::<f64>() / noise.len() as f64
-        } else {
-            0.0
-        }
-    });
-    let [oa, ob] = &mut sc.out;
-    match &filt {
-        Some(f) => f
-            .apply_pair(raw[0], base[0], raw[1], base[1], [oa, ob], &mut sc.work)
-            .map_err(|e| SignalError::file(path, None, e.to_string()))?,
-        None => {
-            for (o, (r, b)) in [oa, ob].into_iter().zip(raw.iter().zip(base)) {
-                o.clear();
-                o.extend(r.iter().map(|v| v - b));
-            }
-        }
-    }
-    let mut sigma = [0.0; 2];
-    for (k, out) in sc.out.iter_mut().enumerate() {
-        match cfg.sensors.polarity {
-            Polarity::Positive => {}
-            Polarity::Negative => out.iter_mut().for_each(|v| *v = -*v),
-            Polarity::Absolute => out.iter_mut().for_each(|v| *v = v.abs()),
-        }
-        if noise.len() > 1 {
-            let w = &out[noise.clone()];
-            let m = w.iter().sum::<f64>() / w.len() as f64;
-            sigma[k] = (w.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (w.len() - 1) as f64).sqrt();
-        }
-    }
+    let sigma = condition(rec, cfg, path, filt.as_deref(), &noise, pair, sc)?;
     let mut notes = Vec::new();
     let traces: [Trace; 2] = [0, 1].map(|k| Trace {
         x: &sc.out[k],
@@ -359,26 +439,7 @@ fn core(rec: &SensorRecord, cfg: &TofConfig, path: &Path, sc: &mut Scratch) -> R
             .map_err(|m| notes.push(format!("{}: {m}", ["A", "B"][k])))
             .ok()
     });
-    // a clipped first pulse: its peak time is the middle of the clipped run of raw samples
-    let mut flags = Vec::new();
-    for (k, &ci) in pair.iter().enumerate() {
-        if saturated(
-            &rec.channels[ci],
-            rec.over_range[ci],
-            cfg.picker.saturation_samples,
-        ) {
-            flags.push(if k == 0 {
-                Flag::SaturatedA
-            } else {
-                Flag::SaturatedB
-            });
-            if let Some(p) = pulses[k].as_mut()
-                && let Some(mid) = clipped_peak(&rec.channels[ci], rec.over_range[ci], p.index, cfg)
-            {
-                p.refined_index = mid;
-            }
-        }
-    }
+    let mut flags = mark_clipped(rec, cfg, pair, &mut pulses);
     let (ra, rb) = picker.pick_pair(&traces[0], pulses[0].as_ref(), &traces[1], pulses[1].as_ref());
     let mut arrival = [None, None];
     for (k, r) in [ra, rb].into_iter().enumerate() {
@@ -399,29 +460,7 @@ fn core(rec: &SensorRecord, cfg: &TofConfig, path: &Path, sc: &mut Scratch) -> R
             });
         }
     }
-    // peaks in m/s² (thesis eq. 3.7: heights converted with each sensor's sensitivity)
-    let sens = &cfg.sensors.sensitivity_v_per_m_s2;
-    let mut unit = rec.units[pair[0]].clone();
-    let mut peaks = [None, None];
-    for k in 0..2 {
-        let Some(p) = pulses[k] else { continue };
-        let s = match sens.len() {
-            0 => None,
-            1 => Some(sens[0]),
-            _ => Some(sens[k]),
-        };
-        let u = rec.units[pair[k]].as_str();
-        peaks[k] = Some(match (u, s) {
-            ("V", Some(s)) => {
-                unit = "m/s^2".into();
-                p.value / s
-            }
-            _ => {
-                unit = u.to_string();
-                p.value
-            }
-        });
-    }
+    let (peaks, unit) = peaks(rec, cfg, pair, &pulses);
     let t_of = |i: f64| rec.t_s[0] + i * rec.dt_s;
     let ta = arrival[0].map(t_of);
     let tb = arrival[1].map(t_of);
