@@ -242,6 +242,122 @@ pub struct Pass {
     pub every_n: usize,
 }
 
+/// A file ready to be taken: name, path, size and modification time.
+type Ready = (String, PathBuf, u64, f64);
+
+/// Scans the folder once: updates `pending` and returns the new files whose size and
+/// modification time have not changed for `settle` (and that are not empty).
+fn scan(opts: &WatchOptions, state: &State, pending: &mut HashMap<String, Pending>) -> Result<Vec<Ready>> {
+    let mut ready: Vec<Ready> = Vec::new();
+    let rd = std::fs::read_dir(&opts.dir).map_err(|e| grainwave_io::IoError::read(&opts.dir, e))?;
+    let now = Instant::now();
+    for e in rd.flatten() {
+        let path = e.path();
+        let name = e.file_name().to_string_lossy().to_string();
+        if ignored(&name) || Format::of(&path).is_none() || state.seen(&name) {
+            continue;
+        }
+        let Ok(meta) = e.metadata() else { continue };
+        if !meta.is_file() {
+            continue;
+        }
+        let (size, modified) = stamp(&meta);
+        let p = pending.entry(name.clone()).or_insert(Pending {
+            size,
+            modified,
+            stable_since: now,
+            tries: 0,
+        });
+        if p.size != size || p.modified != modified {
+            p.size = size;
+            p.modified = modified;
+            p.stable_since = now;
+            continue;
+        }
+        if size > 0 && now.duration_since(p.stable_since) >= opts.settle {
+            ready.push((name, path, size, modified));
+        }
+    }
+    Ok(ready)
+}
+
+/// Takes one ready file: passes it over for `every`, or analyses it (a failure is retried
+/// while the file is young, else the file is recorded as skipped), and enters it in the
+/// ledger and in `pass`.
+fn take(
+    opts: &WatchOptions,
+    cfg: &TofConfig,
+    state: &mut State,
+    pending: &mut HashMap<String, Pending>,
+    pass: &mut Pass,
+    file: Ready,
+) {
+    let (name, path, size, modified) = file;
+    let every = opts.every.max(1);
+    if !state.counted().is_multiple_of(every) {
+        state.ledger.insert(
+            name.clone(),
+            Entry {
+                size,
+                modified,
+                status: Status::EveryN,
+            },
+        );
+        pending.remove(&name);
+        state.every_this_run += 1;
+        pass.every_n += 1;
+        return;
+    }
+    match tof::analyze_file(&path, cfg) {
+        Ok(r) => {
+            state.results.push(r.clone());
+            pass.analysed.push(r);
+            state.ledger.insert(
+                name.clone(),
+                Entry {
+                    size,
+                    modified,
+                    status: Status::Analysed,
+                },
+            );
+            state.analysed_this_run += 1;
+            pending.remove(&name);
+        }
+        Err(e) => {
+            let young = SystemTime::now()
+                .duration_since(SystemTime::UNIX_EPOCH)
+                .map(|d| d.as_secs_f64() - modified)
+                .unwrap_or(0.0)
+                < 4.0 * opts.settle.as_secs_f64().max(0.25);
+            let p = pending.get_mut(&name);
+            let tries = p.as_ref().map(|p| p.tries).unwrap_or(0);
+            if young && tries < opts.retries {
+                if let Some(p) = p {
+                    p.tries += 1;
+                    p.stable_since = Instant::now();
+                }
+                return;
+            }
+            let s = Skipped {
+                file: path.display().to_string(),
+                reason: e.to_string(),
+            };
+            state.skipped.push(s.clone());
+            pass.skipped.push(s);
+            state.ledger.insert(
+                name.clone(),
+                Entry {
+                    size,
+                    modified,
+                    status: Status::Failed,
+                },
+            );
+            state.failed_this_run += 1;
+            pending.remove(&name);
+        }
+    }
+}
+
 /// Runs the loop until `max_records`, `timeout` or `stop()`; after every pass that changed
 /// something the state is saved (with pressure and phase attached from `ctx`) and `on_pass`
 /// is called (summary, plots, messages). A run without any pass still writes the tables.
@@ -289,43 +405,13 @@ pub fn run(
             std::thread::sleep(opts.poll);
         }
         while rx.try_recv().is_ok() {}
-        // scan
-        let mut ready: Vec<(String, PathBuf, u64, f64)> = Vec::new();
-        let rd = std::fs::read_dir(&opts.dir).map_err(|e| grainwave_io::IoError::read(&opts.dir, e))?;
-        let now = Instant::now();
-        for e in rd.flatten() {
-            let path = e.path();
-            let name = e.file_name().to_string_lossy().to_string();
-            if ignored(&name) || Format::of(&path).is_none() || state.seen(&name) {
-                continue;
-            }
-            let Ok(meta) = e.metadata() else { continue };
-            if !meta.is_file() {
-                continue;
-            }
-            let (size, modified) = stamp(&meta);
-            let p = pending.entry(name.clone()).or_insert(Pending {
-                size,
-                modified,
-                stable_since: now,
-                tries: 0,
-            });
-            if p.size != size || p.modified != modified {
-                p.size = size;
-                p.modified = modified;
-                p.stable_since = now;
-                continue;
-            }
-            if size > 0 && now.duration_since(p.stable_since) >= opts.settle {
-                ready.push((name, path, size, modified));
-            }
-        }
+        let mut ready = scan(opts, &state, &mut pending)?;
         if ready.is_empty() {
             continue;
         }
         ready.sort_by(|a, b| natural_cmp(&a.0, &b.0));
         let mut pass = Pass::default();
-        for (name, path, size, modified) in ready {
+        for file in ready {
             // a long backlog is saved in steps, so an interruption loses little
             if pass.analysed.len() + pass.skipped.len() + pass.every_n >= 100 {
                 state.save(&opts.out, ctx)?;
@@ -336,69 +422,7 @@ pub fn run(
             if opts.max_records.is_some_and(|m| state.analysed_this_run >= m) {
                 break;
             }
-            let every = opts.every.max(1);
-            if state.counted() % every != 0 {
-                state.ledger.insert(
-                    name.clone(),
-                    Entry {
-                        size,
-                        modified,
-                        status: Status::EveryN,
-                    },
-                );
-                pending.remove(&name);
-                state.every_this_run += 1;
-                pass.every_n += 1;
-                continue;
-            }
-            match tof::analyze_file(&path, cfg) {
-                Ok(r) => {
-                    state.results.push(r.clone());
-                    pass.analysed.push(r);
-                    state.ledger.insert(
-                        name.clone(),
-                        Entry {
-                            size,
-                            modified,
-                            status: Status::Analysed,
-                        },
-                    );
-                    state.analysed_this_run += 1;
-                    pending.remove(&name);
-                }
-                Err(e) => {
-                    let young = SystemTime::now()
-                        .duration_since(SystemTime::UNIX_EPOCH)
-                        .map(|d| d.as_secs_f64() - modified)
-                        .unwrap_or(0.0)
-                        < 4.0 * opts.settle.as_secs_f64().max(0.25);
-                    let p = pending.get_mut(&name);
-                    let tries = p.as_ref().map(|p| p.tries).unwrap_or(0);
-                    if young && tries < opts.retries {
-                        if let Some(p) = p {
-                            p.tries += 1;
-                            p.stable_since = Instant::now();
-                        }
-                        continue;
-                    }
-                    let s = Skipped {
-                        file: path.display().to_string(),
-                        reason: e.to_string(),
-                    };
-                    state.skipped.push(s.clone());
-                    pass.skipped.push(s);
-                    state.ledger.insert(
-                        name.clone(),
-                        Entry {
-                            size,
-                            modified,
-                            status: Status::Failed,
-                        },
-                    );
-                    state.failed_this_run += 1;
-                    pending.remove(&name);
-                }
-            }
+            take(opts, cfg, &mut state, &mut pending, &mut pass, file);
         }
         if pass.analysed.is_empty() && pass.skipped.is_empty() && pass.every_n == 0 {
             continue;
