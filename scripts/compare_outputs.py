@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Compares two output trees (from scripts/compare-runs.sh) file by file.
 
-Every ``*.json`` is compared as a tree, every ``*.csv`` as text, after removing what
+Every ``*.json`` is compared as a tree, every ``*.csv`` cell by cell (as text, or as the same
+f64 written in another form), after removing what
 legitimately differs between two runs of two builds: wall times, throughputs, versions,
 commits, provenance and the output folder's own path. Anything else must be identical,
 number for number. Exit status 1 (and a list) when a file differs or is missing.
@@ -36,6 +37,28 @@ def strip(value, roots):
     return value
 
 
+def same_cell(x: str, y: str) -> bool:
+    """Equal text, or the same number written in another form (``0.0005`` and ``5e-4``:
+    the number formatter's plain/exponent choice is not a difference in the number)."""
+    if x == y:
+        return True
+    try:
+        return float(x) == float(y)
+    except ValueError:
+        return False
+
+
+def same_csv(a: str, b: str) -> bool:
+    la, lb = a.splitlines(), b.splitlines()
+    if len(la) != len(lb):
+        return False
+    for x, y in zip(la, lb):
+        cx, cy = x.split(","), y.split(",")
+        if len(cx) != len(cy) or not all(same_cell(p, q) for p, q in zip(cx, cy)):
+            return False
+    return True
+
+
 def main(old: Path, new: Path) -> int:
     roots = [str(old), str(new)]
     bad = []
@@ -50,7 +73,7 @@ def main(old: Path, new: Path) -> int:
             jb = strip(json.loads(b.read_text()), roots)
             if ja != jb:
                 bad.append(f"{rel}: differs")
-        elif a.read_text().replace(str(old), "<out>") != b.read_text().replace(str(new), "<out>"):
+        elif not same_csv(a.read_text().replace(str(old), "<out>"), b.read_text().replace(str(new), "<out>")):
             bad.append(f"{rel}: differs")
     extra = sorted(
         p.relative_to(new) for p in new.rglob("*") if p.suffix in (".json", ".csv") and not (old / p.relative_to(new)).exists()

@@ -32,14 +32,11 @@ pub const COLUMNS: [&str; 15] = [
     "record_start_simulated_s",
 ];
 
-/// A number as text: plain for ordinary magnitudes, exponent form otherwise; round-trips.
+/// A number as text: the workspace's one CSV number formatter,
+/// [`grainwave_io::csv::format_f64`] (plain for 1e-4 ≤ |v| < 1e16, exponent form otherwise,
+/// shortest round-trip digits; NaN is an empty cell).
 pub fn num(v: f64) -> String {
-    let a = v.abs();
-    if v == 0.0 || (1e-3..1e9).contains(&a) {
-        format!("{v}")
-    } else {
-        format!("{v:e}")
-    }
+    grainwave_io::csv::format_f64(v)
 }
 
 fn opt(v: Option<f64>) -> String {

@@ -292,14 +292,10 @@ pub fn write(path: &Path, t: &StateTable) -> Result<(), IoError> {
     }
 }
 
-/// A number written so that it reads back bit for bit (shortest round-trip form).
+/// A number written so that it reads back bit for bit: [`crate::csv::format_f64`], the one
+/// CSV number formatter.
 pub(crate) fn num(v: f64) -> String {
-    let a = v.abs();
-    if a != 0.0 && !(1e-4..1e15).contains(&a) {
-        format!("{v:e}")
-    } else {
-        format!("{v}")
-    }
+    crate::csv::format_f64(v)
 }
 
 #[cfg(test)]

@@ -10,17 +10,13 @@ use grainwave_io::{IoError, atomic};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-/// Formats a number for CSV: shortest round-trip form; NaN/None as an empty cell.
+/// Formats a number for CSV: [`grainwave_io::csv::format_f64`], the one CSV number
+/// formatter; a non-finite value (and None) is an empty cell.
 pub fn num(v: f64) -> String {
     if !v.is_finite() {
         return String::new();
     }
-    let a = v.abs();
-    if a != 0.0 && !(1e-4..1e15).contains(&a) {
-        format!("{v:e}")
-    } else {
-        format!("{v}")
-    }
+    grainwave_io::csv::format_f64(v)
 }
 
 fn opt(v: Option<f64>) -> String {
