@@ -235,10 +235,21 @@ fn validate(image: &Image, grid: &PixelGrid, optics: &Optics, setup: &InversionS
 /// Fits the contact forces of the disk described by `setup` to `image` on `grid`.
 pub fn invert(image: &Image, grid: &PixelGrid, optics: &Optics, setup: &InversionSetup) -> Result<Inversion> {
     validate(image, grid, optics, setup)?;
+    let model = build_model(image, grid, optics, setup)?;
+    // a subset of about 2,000 pixels for the scale scan and for screening several starts
+    let coarse = model.subset(model.pixels().div_ceil(2000));
+    let starts = starting_points(image, grid, optics, setup, &model, &coarse)?;
+    let n_starts = starts.len();
+    let fit = fit(&model, &coarse, starts, setup.patience)?;
+    estimate(&model, setup, fit, n_starts)
+}
+
+/// Precomputes the forward model over the fitted pixels: the unit-force fields, the
+/// observations, the parameter basis (null space of the balance equations for
+/// [`Balance::Exact`], else the identity) and the penalty weight.
+fn build_model(image: &Image, grid: &PixelGrid, optics: &Optics, setup: &InversionSetup) -> Result<Model> {
     let z = setup.contact_angles_rad.len();
     let ss = setup.supersample;
-    let (scan_lo, scan_hi) = setup.scan_range;
-
     let np = 2 * z;
     let angles = &setup.contact_angles_rad;
     let f1 = PI * 2.0 * setup.radius_m * optics.fringe.n_per_m / 8.0;
@@ -282,7 +293,7 @@ pub fn invert(image: &Image, grid: &PixelGrid, optics: &Optics, setup: &Inversio
         Balance::Penalty { weight } => positive("balance weight", weight)? * (npix as f64).sqrt(),
         _ => 0.0,
     };
-    let model = Model {
+    Ok(Model {
         ga,
         gb,
         obs,
@@ -291,21 +302,36 @@ pub fn invert(image: &Image, grid: &PixelGrid, optics: &Optics, setup: &Inversio
         np,
         kappas: optics.kappas(setup.thickness_m),
         basis,
-        a: a.clone(),
+        a,
         penalty,
         f1,
-    };
-    let nq = model.basis.ncols();
-    let to_q = |p_n: &DVector<f64>| -> DVector<f64> {
-        // least-squares q with basis·q ≈ p/F₁ (basis has orthonormal columns or is I)
-        model.basis.transpose() * p_n / f1
-    };
+    })
+}
 
-    // a subset of about 2,000 pixels for the scale scan and for screening several starts
-    let coarse = model.subset(npix.div_ceil(2000));
-    // starting points, each with its initial cost
+/// Least-squares q with basis·q ≈ p/F₁ (basis has orthonormal columns or is I).
+fn to_q(model: &Model, p_n: &DVector<f64>) -> DVector<f64> {
+    model.basis.transpose() * p_n / model.f1
+}
+
+/// The full-model cost Σr² at q.
+fn cost_of(model: &Model, q: &DVector<f64>) -> f64 {
+    model.eval(q, false).0.norm_squared()
+}
+
+/// The starting points of the fit, each with its initial cost on all pixels: the given
+/// initial guess, or else the exactly balanced fit (for penalty and free balance, when one
+/// exists) followed by the best minima of the force-scale scan.
+fn starting_points(
+    image: &Image,
+    grid: &PixelGrid,
+    optics: &Optics,
+    setup: &InversionSetup,
+    model: &Model,
+    coarse: &Model,
+) -> Result<Vec<(DVector<f64>, f64)>> {
+    let z = setup.contact_angles_rad.len();
+    let np = model.np;
     let mut starts: Vec<(DVector<f64>, f64)> = Vec::new();
-    let cost_of = |q: &DVector<f64>| model.eval(q, false).0.norm_squared();
     if let Some(init) = &setup.initial {
         if init.len() != z {
             return Err(PhotoelasticError::arg(
@@ -316,56 +342,23 @@ pub fn invert(image: &Image, grid: &PixelGrid, optics: &Optics, setup: &Inversio
             ));
         }
         let p = DVector::from_iterator(np, init.iter().flat_map(|c| [c.normal_n, c.tangential_n]));
-        let q = to_q(&p);
-        let c = cost_of(&q);
+        let q = to_q(model, &p);
+        let c = cost_of(model, &q);
         starts.push((q, c));
     } else {
         // Penalty and Free: start from the exactly balanced fit when one exists
-        if setup.balance != Balance::Exact && null_space(&a).ncols() > 0 {
+        if setup.balance != Balance::Exact && null_space(&model.a).ncols() > 0 {
             let exact = InversionSetup {
                 balance: Balance::Exact,
                 ..setup.clone()
             };
             let e = invert(image, grid, optics, &exact)?;
             let p = DVector::from_iterator(np, e.contacts.iter().flat_map(|c| [c.normal_n, c.tangential_n]));
-            let q = to_q(&p);
-            let c = cost_of(&q);
+            let q = to_q(model, &p);
+            let c = cost_of(model, &q);
             starts.push((q, c));
         }
-        // scan the overall scale along the balanced all-normal direction (largest normal
-        // component 1), on the pixel subset
-        let mut e = DVector::from_iterator(np, (0..np).map(|j| if j % 2 == 0 { 1.0 } else { 0.0 }));
-        let proj = &model.basis * (model.basis.transpose() * &e);
-        if proj.iter().step_by(2).cloned().fold(f64::MIN, f64::max) > 1e-6 {
-            e = proj;
-        }
-        let m = e.iter().step_by(2).cloned().fold(f64::MIN, f64::max);
-        let dir_q = model.basis.transpose() * (&e / m);
-        let n_scan = 160;
-        let costs: Vec<(f64, f64)> = (0..n_scan)
-            .map(|k| {
-                let s = scan_lo * (scan_hi / scan_lo).powf(k as f64 / (n_scan - 1) as f64);
-                let (rr, _) = coarse.eval(&(&dir_q * s), false);
-                (s, rr.norm_squared())
-            })
-            .collect();
-        let mut minima: Vec<(f64, f64)> = (0..n_scan)
-            .filter(|&k| {
-                let c = costs[k].1;
-                (k == 0 || c <= costs[k - 1].1) && (k + 1 == n_scan || c <= costs[k + 1].1)
-            })
-            .map(|k| costs[k])
-            .collect();
-        minima.sort_by(|x, y| x.1.total_cmp(&y.1));
-        // the best minimum, and others within a factor 3 of its cost (at most 4 in all)
-        let best_scan = minima.first().map(|m| m.1).unwrap_or(f64::INFINITY);
-        for (s, c) in minima.into_iter().take(4) {
-            if c <= 3.0 * best_scan {
-                let q = &dir_q * s;
-                let full = cost_of(&q);
-                starts.push((q, full));
-            }
-        }
+        scan_starts(setup, model, coarse, &mut starts);
         // a scan start is only worth trying if it begins below the balanced fit's start
         if setup.balance != Balance::Exact && !starts.is_empty() {
             let c0 = starts[0].1;
@@ -374,18 +367,73 @@ pub fn invert(image: &Image, grid: &PixelGrid, optics: &Optics, setup: &Inversio
             starts.insert(0, first);
         }
     }
+    Ok(starts)
+}
 
-    let lm = LevenbergMarquardt::new().with_patience(setup.patience.max(1));
+/// Scans the overall force scale along the balanced all-normal direction (largest normal
+/// component 1) on the pixel subset `coarse`, and appends the best minimum and the others
+/// within a factor 3 of its cost (at most 4 in all) to `starts`, with their full cost.
+fn scan_starts(setup: &InversionSetup, model: &Model, coarse: &Model, starts: &mut Vec<(DVector<f64>, f64)>) {
+    let np = model.np;
+    let (scan_lo, scan_hi) = setup.scan_range;
+    let mut e = DVector::from_iterator(np, (0..np).map(|j| if j % 2 == 0 { 1.0 } else { 0.0 }));
+    let proj = &model.basis * (model.basis.transpose() * &e);
+    if proj.iter().step_by(2).cloned().fold(f64::MIN, f64::max) > 1e-6 {
+        e = proj;
+    }
+    let m = e.iter().step_by(2).cloned().fold(f64::MIN, f64::max);
+    let dir_q = model.basis.transpose() * (&e / m);
+    let n_scan = 160;
+    let costs: Vec<(f64, f64)> = (0..n_scan)
+        .map(|k| {
+            let s = scan_lo * (scan_hi / scan_lo).powf(k as f64 / (n_scan - 1) as f64);
+            let (rr, _) = coarse.eval(&(&dir_q * s), false);
+            (s, rr.norm_squared())
+        })
+        .collect();
+    let mut minima: Vec<(f64, f64)> = (0..n_scan)
+        .filter(|&k| {
+            let c = costs[k].1;
+            (k == 0 || c <= costs[k - 1].1) && (k + 1 == n_scan || c <= costs[k + 1].1)
+        })
+        .map(|k| costs[k])
+        .collect();
+    minima.sort_by(|x, y| x.1.total_cmp(&y.1));
+    // the best minimum, and others within a factor 3 of its cost (at most 4 in all)
+    let best_scan = minima.first().map(|m| m.1).unwrap_or(f64::INFINITY);
+    for (s, c) in minima.into_iter().take(4) {
+        if c <= 3.0 * best_scan {
+            let q = &dir_q * s;
+            let full = cost_of(model, &q);
+            starts.push((q, full));
+        }
+    }
+}
+
+/// The outcome of the Levenberg–Marquardt runs.
+struct Fit {
+    /// cost Σr² at the solution (all pixels)
+    cost: f64,
+    /// the solution in the fit parameters
+    q: DVector<f64>,
+    /// LM's termination reason
+    termination: String,
+    /// whether LM reported convergence
+    converged: bool,
+    /// residual evaluations (all starts)
+    evaluations: usize,
+}
+
+/// Runs LM: with several starts, each on the pixel subset `coarse`, keeping the best; then
+/// refines the chosen start on all pixels.
+fn fit(model: &Model, coarse: &Model, mut starts: Vec<(DVector<f64>, f64)>, patience: usize) -> Result<Fit> {
+    let lm = LevenbergMarquardt::new().with_patience(patience.max(1));
     let mut evaluations = 0;
-    let n_starts = starts.len();
     // several starts: run each on the pixel subset, keep the best, then refine on all pixels
     let q_start = if starts.len() > 1 {
         let mut pick: Option<(f64, DVector<f64>)> = None;
         for (q0, _) in starts {
-            let (prob, report) = lm.minimize(Problem {
-                model: &coarse,
-                q: q0,
-            });
+            let (prob, report) = lm.minimize(Problem { model: coarse, q: q0 });
             evaluations += report.number_of_evaluations;
             let c = coarse.eval(&prob.q, false).0.norm_squared();
             if c.is_finite() && pick.as_ref().is_none_or(|b| c < b.0) {
@@ -398,7 +446,7 @@ pub fn invert(image: &Image, grid: &PixelGrid, optics: &Optics, setup: &Inversio
     };
     let mut best: Option<(f64, DVector<f64>, String, bool)> = None;
     if let Some(q0) = q_start {
-        let (prob, report) = lm.minimize(Problem { model: &model, q: q0 });
+        let (prob, report) = lm.minimize(Problem { model, q: q0 });
         evaluations += report.number_of_evaluations;
         let cost = model.eval(&prob.q, false).0.norm_squared();
         if cost.is_finite() {
@@ -410,12 +458,36 @@ pub fn invert(image: &Image, grid: &PixelGrid, optics: &Optics, setup: &Inversio
             ));
         }
     }
-    let Some((cost, mut q, termination, converged)) = best else {
+    let Some((cost, q, termination, converged)) = best else {
         return Err(PhotoelasticError::Inversion {
             message: "every start gave non-finite residuals".into(),
             help: "check the image, the fringe value and the disk geometry".into(),
         });
     };
+    Ok(Fit {
+        cost,
+        q,
+        termination,
+        converged,
+        evaluations,
+    })
+}
+
+/// The result of the fit: compressive sign choice, the covariance σ̂²(JᵀJ)⁻¹ propagated to
+/// the contact forces, the residual RMS and the imbalance.
+fn estimate(model: &Model, setup: &InversionSetup, fit: Fit, n_starts: usize) -> Result<Inversion> {
+    let Fit {
+        cost,
+        mut q,
+        termination,
+        converged,
+        evaluations,
+    } = fit;
+    let np = model.np;
+    let nq = model.basis.ncols();
+    let f1 = model.f1;
+    let npix = model.pixels();
+    let nc = model.nc;
     // the image only sees |σ₁ − σ₂|: p and −p look the same; choose compressive contacts
     let p = model.physical(&q);
     let sum_n: f64 = p.iter().step_by(2).sum();
@@ -440,6 +512,45 @@ pub fn invert(image: &Image, grid: &PixelGrid, optics: &Optics, setup: &Inversio
         .unwrap_or_else(|_| DMatrix::zeros(nq, nq))
         * sigma2;
     let cov_p = &model.basis * cov_q * model.basis.transpose() * (f1 * f1);
+    let contacts = contact_estimates(&setup.contact_angles_rad, &p, &cov_p);
+    let bal = &model.a * &p;
+    let total: f64 = contacts.iter().map(|c| c.magnitude_n).sum();
+    let pix_rows = npix * nc;
+    let rms = (rr.rows(0, pix_rows).norm_squared() / pix_rows as f64).sqrt();
+    if !rms.is_finite() || contacts.iter().any(|c| !c.magnitude_n.is_finite()) {
+        return Err(PhotoelasticError::NonFinite {
+            what: "fitted forces".into(),
+        });
+    }
+    Ok(Inversion {
+        contacts,
+        pixels: npix,
+        rows,
+        parameters: nq,
+        rms_residual: rms,
+        residual_sigma: sigma2.sqrt(),
+        converged,
+        termination,
+        evaluations,
+        starts: n_starts,
+        force_unit_n: f1,
+        imbalance: Imbalance {
+            fx_n: bal[0],
+            fy_n: bal[1],
+            torque_nm: bal[2] * setup.radius_m,
+            total_n: total,
+        },
+        covariance_n2: (0..np)
+            .map(|i| (0..np).map(|j| cov_p[(i, j)]).collect())
+            .collect(),
+        well_determined,
+    })
+}
+
+/// Each contact's (F_n, F_t, |F|, α) with 1σ uncertainties from the physical parameters `p`
+/// [N] and their covariance `cov_p` [N²].
+fn contact_estimates(angles: &[f64], p: &DVector<f64>, cov_p: &DMatrix<f64>) -> Vec<ContactEstimate> {
+    let z = angles.len();
     let mut contacts = Vec::with_capacity(z);
     for k in 0..z {
         let (fnk, ftk) = (p[2 * k], p[2 * k + 1]);
@@ -475,36 +586,5 @@ pub fn invert(image: &Image, grid: &PixelGrid, optics: &Optics, setup: &Inversio
             sigma_alpha_rad: sa,
         });
     }
-    let bal = &a * &p;
-    let total: f64 = contacts.iter().map(|c| c.magnitude_n).sum();
-    let pix_rows = npix * nc;
-    let rms = (rr.rows(0, pix_rows).norm_squared() / pix_rows as f64).sqrt();
-    if !rms.is_finite() || contacts.iter().any(|c| !c.magnitude_n.is_finite()) {
-        return Err(PhotoelasticError::NonFinite {
-            what: "fitted forces".into(),
-        });
-    }
-    Ok(Inversion {
-        contacts,
-        pixels: npix,
-        rows,
-        parameters: nq,
-        rms_residual: rms,
-        residual_sigma: sigma2.sqrt(),
-        converged,
-        termination,
-        evaluations,
-        starts: n_starts,
-        force_unit_n: f1,
-        imbalance: Imbalance {
-            fx_n: bal[0],
-            fy_n: bal[1],
-            torque_nm: bal[2] * setup.radius_m,
-            total_n: total,
-        },
-        covariance_n2: (0..np)
-            .map(|i| (0..np).map(|j| cov_p[(i, j)]).collect())
-            .collect(),
-        well_determined,
-    })
+    contacts
 }
