@@ -11,6 +11,21 @@ impl<const D: usize> System<D> {
     /// exactly as the one `cp` was taken from. Errors name the checkpoint array or the
     /// quantity that does not match; on error the system may be partly overwritten.
     pub fn restore(&mut self, cp: &Checkpoint) -> Result<(), DemError> {
+        self.check_compatible(cp)?;
+        let pos = self.restore_particles(cp)?;
+        self.restore_box(cp)?;
+        self.restore_neighbour_lists(cp)?;
+        self.particles.pos = pos;
+        self.restore_walls(cp)?;
+        self.restore_contact_state(cp)?;
+        self.restore_records(cp)?;
+        self.restore_remaps(cp)?;
+        self.restore_totals(cp)
+    }
+
+    /// Checks that `cp` can be restored onto this system: its format, dimension, particle
+    /// count, time step, Verlet skin, walls, friction, contact records and rotation.
+    fn check_compatible(&self, cp: &Checkpoint) -> Result<(), DemError> {
         let format = cp.format()?;
         if format != CHECKPOINT_FORMAT {
             return Err(bad(
@@ -90,7 +105,15 @@ impl<const D: usize> System<D> {
                 "the checkpoint and the scenario differ in whether particles rotate",
             ));
         }
-        let nw = self.walls.len();
+        Ok(())
+    }
+
+    /// Restores the particles: species, radii, velocities, forces, masses, ids and the
+    /// rotation state, with the positions at the last neighbour build; returns the current
+    /// positions (set after the neighbour lists are rebuilt). Also the fixed particles and
+    /// the smallest radius.
+    fn restore_particles(&mut self, cp: &Checkpoint) -> Result<[Vec<f64>; D], DemError> {
+        let n = self.particles.len();
         // particles: everything but the positions first
         let species = match cp.get("species")? {
             CheckpointArray::U16(v) if v.len() == n => v.clone(),
@@ -177,6 +200,11 @@ impl<const D: usize> System<D> {
         }
         self.fixed = (0..n).filter(|&i| self.particles.inv_mass[i] == 0.0).collect();
         self.r_min = self.particles.min_radius();
+        Ok(pos)
+    }
+
+    /// Restores the box bounds, after checking its periodic axes.
+    fn restore_box(&mut self, cp: &Checkpoint) -> Result<(), DemError> {
         let periodic = match cp.get("box_periodic")? {
             CheckpointArray::Bool(v) if v.len() == D => v.clone(),
             other => {
@@ -200,6 +228,14 @@ impl<const D: usize> System<D> {
         let hi = cp.bounds("box_hi", D)?;
         self.simbox.lo.copy_from_slice(&lo);
         self.simbox.hi.copy_from_slice(&hi);
+        Ok(())
+    }
+
+    /// Rebuilds the neighbour lists from the particles and walls at their reference
+    /// positions and checks them against the stored ones; restores the build count.
+    fn restore_neighbour_lists(&mut self, cp: &Checkpoint) -> Result<(), DemError> {
+        let n = self.particles.len();
+        let nw = self.walls.len();
         // walls at their reference points, to rebuild the lists of the last build
         let mut wall_ref = vec![[0.0; D]; nw];
         for c in 0..D {
@@ -235,7 +271,13 @@ impl<const D: usize> System<D> {
         }
         let builds = cp.u64s("neighbor_builds", Some(1))?[0];
         self.neighbors.builds = builds;
-        self.particles.pos = pos;
+        Ok(())
+    }
+
+    /// Restores the wall motion state: points, reference points, velocities, forces, speeds
+    /// and stiffnesses.
+    fn restore_walls(&mut self, cp: &Checkpoint) -> Result<(), DemError> {
+        let nw = self.walls.len();
         // wall motion state
         for c in 0..D {
             let a = AXES[c];
@@ -256,6 +298,13 @@ impl<const D: usize> System<D> {
             w.speed_n = speed[k];
             w.stiffness = stiffness[k];
         }
+        Ok(())
+    }
+
+    /// Restores the contact state: the tangential histories (with friction) and the dashpot
+    /// state of the pair and wall contacts.
+    fn restore_contact_state(&mut self, cp: &Checkpoint) -> Result<(), DemError> {
+        let nw = self.walls.len();
         // contact state
         if self.history.is_some() {
             self.history = Some(cp.history("history", self.neighbors.pairs.len())?);
@@ -273,6 +322,12 @@ impl<const D: usize> System<D> {
             self.dashpot = Default::default();
             self.wall_dashpot = Vec::new();
         }
+        Ok(())
+    }
+
+    /// Restores the per-contact records, when this system keeps them.
+    fn restore_records(&mut self, cp: &Checkpoint) -> Result<(), DemError> {
+        let nw = self.walls.len();
         if self.record.is_some() {
             let counts = cp.u64s("record_walls", Some(3))?;
             if counts.iter().any(|&c| c as usize > nw) {
@@ -302,6 +357,12 @@ impl<const D: usize> System<D> {
             }
             self.record = Some(r);
         }
+        Ok(())
+    }
+
+    /// Restores the contact index remaps of the pair and wall lists, if any.
+    fn restore_remaps(&mut self, cp: &Checkpoint) -> Result<(), DemError> {
+        let nw = self.walls.len();
         if cp.flag("remapped")? {
             self.pair_map = Some(cp.u32s("pair_remap", None)?.to_vec());
             let mut maps = Vec::with_capacity(nw);
@@ -316,6 +377,12 @@ impl<const D: usize> System<D> {
             self.pair_map = None;
             self.wall_maps = None;
         }
+        Ok(())
+    }
+
+    /// Restores the force totals, kinetic energy, energy ledger, displacement bounds,
+    /// numerical damping and the clock.
+    fn restore_totals(&mut self, cp: &Checkpoint) -> Result<(), DemError> {
         // totals, energies, clock
         let t = cp.f64s("force_totals", Some(4))?;
         self.totals.elastic_energy_j = t[0];
