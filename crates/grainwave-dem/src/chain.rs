@@ -16,17 +16,17 @@ pub enum EndWall {
 /// How the chain is set in motion.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Excitation {
-    /// bead 0 starts at `velocity_m_s` towards the chain; `mass_kg` overrides its mass
+    /// bead 0 starts at `velocity_m_per_s` towards the chain; `mass_kg` overrides its mass
     Striker {
         /// initial speed [m/s]
-        velocity_m_s: f64,
+        velocity_m_per_s: f64,
         /// mass of bead 0 [kg]; `None` keeps the bead's own
         mass_kg: Option<f64>,
     },
-    /// the left wall moves into the chain at `velocity_m_s` from t = 0
+    /// the left wall moves into the chain at `velocity_m_per_s` from t = 0
     Piston {
         /// piston speed [m/s]
-        velocity_m_s: f64,
+        velocity_m_per_s: f64,
     },
 }
 
@@ -34,7 +34,7 @@ impl Excitation {
     /// The excitation speed [m/s].
     pub fn speed(&self) -> f64 {
         match *self {
-            Excitation::Striker { velocity_m_s, .. } | Excitation::Piston { velocity_m_s } => velocity_m_s,
+            Excitation::Striker { velocity_m_per_s, .. } | Excitation::Piston { velocity_m_per_s } => velocity_m_per_s,
         }
     }
 }
@@ -284,8 +284,8 @@ impl ChainSpec {
             // compressed: the static overlap of the end force; open: the chain's end gap
             let ov = overlap_for_force(&c, left_force) - self.gaps.first().copied().unwrap_or(0.0).max(0.0);
             let motion = match self.excitation {
-                Excitation::Piston { velocity_m_s } => WallMotion::Velocity {
-                    velocity: [velocity_m_s],
+                Excitation::Piston { velocity_m_per_s } => WallMotion::Velocity {
+                    velocity: [velocity_m_per_s],
                 },
                 _ => WallMotion::Fixed,
             };
@@ -320,7 +320,7 @@ impl ChainSpec {
         }
         for i in 0..n {
             let v = match (i, self.excitation) {
-                (0, Excitation::Striker { velocity_m_s, .. }) => velocity_m_s,
+                (0, Excitation::Striker { velocity_m_per_s, .. }) => velocity_m_per_s,
                 _ => 0.0,
             };
             b.add_particle([x0[i]], [v], self.radii[i], self.bead_species[i], Some(masses[i]));

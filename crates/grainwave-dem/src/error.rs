@@ -29,7 +29,7 @@ pub enum DemError {
     /// A particle moved so far in one step that its contacts were not resolved (it may
     /// have passed through its neighbours unseen).
     #[error(
-        "particle {id} moved {travel_m:.3e} m in step {step} (t = {time_s:.6e} s) at {speed_m_s:.3e} m/s: \
+        "particle {id} moved {travel_m:.3e} m in step {step} (t = {time_s:.6e} s) at {speed_m_per_s:.3e} m/s: \
          {fraction:.3} of its radius {radius_m:.3e} m, more than the {limit} a step may move it"
     )]
     #[diagnostic(
@@ -50,7 +50,7 @@ pub enum DemError {
         /// how far it moved in the step [m]
         travel_m: f64,
         /// its speed [m/s]
-        speed_m_s: f64,
+        speed_m_per_s: f64,
         /// its radius [m]
         radius_m: f64,
         /// travel / radius

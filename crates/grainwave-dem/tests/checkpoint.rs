@@ -44,7 +44,7 @@ fn frictional_servo_box() -> SystemBuilder<2> {
         target_force_n: 2.0,
         gain: None,
         alpha: 0.02,
-        max_speed_m_s: 0.5,
+        max_speed_m_per_s: 0.5,
     };
     let top = ny as f64 * 1.95 * r + 0.2 * r;
     b.add_wall(Wall::new("lid", [0.0, top], [0.0, 1.0], WallMotion::Servo(servo), None).unwrap());

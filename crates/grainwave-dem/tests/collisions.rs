@@ -116,7 +116,7 @@ fn striker_against_a_wall_uses_the_wall_modulus() {
     spec.right_wall = EndWall::Fixed;
     spec.gaps = vec![2e-2];
     spec.excitation = Excitation::Striker {
-        velocity_m_s: 0.5,
+        velocity_m_per_s: 0.5,
         mass_kg: None,
     };
     // bead 0 hands its velocity to bead 1, which crosses the end gap and hits the wall

@@ -31,7 +31,7 @@ pub fn sphere_chain(n: usize, v0: f64, gap: f64) -> ChainSpec {
         model: NormalModel::Hertz,
         restitution: 1.0,
         excitation: Excitation::Striker {
-            velocity_m_s: v0,
+            velocity_m_per_s: v0,
             mass_kg: None,
         },
     }

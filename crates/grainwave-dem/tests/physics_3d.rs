@@ -253,7 +253,7 @@ fn a_servo_wall_holds_its_target_force() {
         target_force_n: target,
         gain: None,
         alpha: 0.002,
-        max_speed_m_s: 0.05,
+        max_speed_m_per_s: 0.05,
     };
     b.add_wall(
         Wall::new(

@@ -363,7 +363,7 @@ fn packing_plan<const D: usize>(py: Python<'_>, p: &packing::Plan<D>, d: &Bound<
     d.set_item("duration_s", p.duration_s)?;
     d.set_item("steps", p.steps)?;
     d.set_item("sample_every", p.sample_every)?;
-    d.set_item("characteristic_speed_m_per_s", p.characteristic_speed_m_s)?;
+    d.set_item("characteristic_speed_m_per_s", p.characteristic_speed_m_per_s)?;
     d.set_item("source", &p.source)?;
     d.set_item("warnings", PyList::new(py, &p.warnings)?)?;
     Ok(())

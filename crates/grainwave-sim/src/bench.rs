@@ -52,7 +52,7 @@ pub fn reference_chain(beads: usize) -> ChainSpec {
         model: NormalModel::Hertz,
         restitution: 1.0,
         excitation: Excitation::Striker {
-            velocity_m_s: 1.0,
+            velocity_m_per_s: 1.0,
             mass_kg: None,
         },
     }

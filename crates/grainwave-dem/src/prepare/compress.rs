@@ -394,7 +394,7 @@ pub struct WallCompressOptions {
     /// servo: fraction of the force error closed per step
     pub alpha: f64,
     /// servo: largest wall speed [m/s]
-    pub max_speed_m_s: f64,
+    pub max_speed_m_per_s: f64,
     /// relative force tolerance
     pub tolerance: f64,
     /// the kinetic energy must also fall below this fraction of the elastic energy
@@ -443,8 +443,8 @@ pub fn compress_walls<const D: usize>(
         ("tolerance", o.tolerance, o.tolerance > 0.0 && o.tolerance < 1.0),
         (
             "wall_speed",
-            o.max_speed_m_s,
-            o.max_speed_m_s > 0.0 && o.max_speed_m_s.is_finite(),
+            o.max_speed_m_per_s,
+            o.max_speed_m_per_s > 0.0 && o.max_speed_m_per_s.is_finite(),
         ),
         (
             "max_time",
@@ -464,7 +464,7 @@ pub fn compress_walls<const D: usize>(
             target_force_n: f,
             gain: None,
             alpha: o.alpha,
-            max_speed_m_s: o.max_speed_m_s,
+            max_speed_m_per_s: o.max_speed_m_per_s,
         });
     }
     sys.numerical_damping = o.damping;

@@ -25,17 +25,17 @@ pub struct Tap {
     pub packing_fraction: f64,
 }
 
-/// Taps the packing `taps` times with the kick `speed_m_s` against gravity.
+/// Taps the packing `taps` times with the kick `speed_m_per_s` against gravity.
 pub fn tap<const D: usize>(
     sys: &mut System<D>,
     taps: usize,
-    speed_m_s: f64,
+    speed_m_per_s: f64,
     settle_opts: &SettleOptions,
 ) -> Result<Vec<Tap>, DemError> {
-    if !(speed_m_s.is_finite() && speed_m_s > 0.0) {
+    if !(speed_m_per_s.is_finite() && speed_m_per_s > 0.0) {
         return Err(DemError::invalid(
             "speed",
-            format!("{speed_m_s} m/s; the tap speed must be > 0"),
+            format!("{speed_m_per_s} m/s; the tap speed must be > 0"),
         ));
     }
     let Some((g, ghat)) = gravity_direction(sys) else {
@@ -52,12 +52,12 @@ pub fn tap<const D: usize>(
                 continue;
             }
             for c in 0..D {
-                p.vel[c][i] -= speed_m_s * ghat[c];
+                p.vel[c][i] -= speed_m_per_s * ghat[c];
             }
         }
         let mut o = *settle_opts;
         // at least the flight there and back
-        o.min_time_s = Some(o.min_time_s.unwrap_or(0.0).max(2.0 * speed_m_s / g));
+        o.min_time_s = Some(o.min_time_s.unwrap_or(0.0).max(2.0 * speed_m_per_s / g));
         let s = settle(sys, &o)?;
         out.push(Tap {
             settle: s,

@@ -403,7 +403,7 @@ impl<const D: usize> System<D> {
                 time_s: (self.step_count + 1) as f64 * dt,
                 id: p.tag[i],
                 travel_m: frac * p.radius[i],
-                speed_m_s: frac * p.radius[i] / dt,
+                speed_m_per_s: frac * p.radius[i] / dt,
                 radius_m: p.radius[i],
                 fraction: frac,
                 limit: MAX_STEP_TRAVEL,

@@ -36,7 +36,7 @@ pub enum WallMotion<const D: usize> {
         /// constant extra force (e.g. weights on a top plate) [N]
         external_force_n: [f64; D],
         /// initial speed along the outward normal [m/s] (negative: moving in, as a dropped weight)
-        initial_speed_m_s: f64,
+        initial_speed_m_per_s: f64,
     },
     /// A wall driven along its normal so that the particles' push on it holds a target force
     /// (see [`super::servo`]).
@@ -149,7 +149,7 @@ impl<const D: usize> WallMotion<D> {
             WallMotion::Free {
                 mass_kg,
                 external_force_n,
-                initial_speed_m_s,
+                initial_speed_m_per_s,
             } => {
                 if !(mass_kg.is_finite() && *mass_kg > 0.0) {
                     return bad(
@@ -157,7 +157,7 @@ impl<const D: usize> WallMotion<D> {
                         format!("{mass_kg} kg; a free wall needs a finite mass > 0"),
                     );
                 }
-                if external_force_n.iter().any(|f| !f.is_finite()) || !initial_speed_m_s.is_finite() {
+                if external_force_n.iter().any(|f| !f.is_finite()) || !initial_speed_m_per_s.is_finite() {
                     return bad(
                         "force",
                         "the extra force and the initial speed must be finite".into(),

@@ -20,7 +20,7 @@ pub struct Servo {
     /// fraction of the error closed per step with the automatic gain
     pub alpha: f64,
     /// largest speed [m/s]
-    pub max_speed_m_s: f64,
+    pub max_speed_m_per_s: f64,
 }
 
 impl Servo {
@@ -46,10 +46,10 @@ impl Servo {
                 format!("{}; it must lie in (0, 1]", self.alpha),
             ));
         }
-        if !(self.max_speed_m_s.is_finite() && self.max_speed_m_s > 0.0) {
+        if !(self.max_speed_m_per_s.is_finite() && self.max_speed_m_per_s > 0.0) {
             return Err(DemError::invalid(
                 format!("{name}.max_speed"),
-                format!("{} m/s; it must be > 0", self.max_speed_m_s),
+                format!("{} m/s; it must be > 0", self.max_speed_m_per_s),
             ));
         }
         Ok(())
@@ -62,8 +62,8 @@ impl Servo {
         let gain = match self.gain {
             Some(g) => g,
             None if k_w > 0.0 => self.alpha / (k_w * dt),
-            None => return -self.max_speed_m_s,
+            None => return -self.max_speed_m_per_s,
         };
-        (gain * err).clamp(-self.max_speed_m_s, self.max_speed_m_s)
+        (gain * err).clamp(-self.max_speed_m_per_s, self.max_speed_m_per_s)
     }
 }

@@ -220,9 +220,9 @@ pub fn memory_estimate(n: usize, frames: u64) -> crate::memory::Estimate {
 /// Collision and static time scales of a chain.
 pub fn timescales(spec: &ChainSpec, layout: &ChainLayout) -> Timescales {
     let v = match spec.excitation {
-        Excitation::Striker { velocity_m_s, .. } => velocity_m_s,
+        Excitation::Striker { velocity_m_per_s, .. } => velocity_m_per_s,
         // beads behind a piston front move at up to about twice its speed
-        Excitation::Piston { velocity_m_s } => 2.0 * velocity_m_s,
+        Excitation::Piston { velocity_m_per_s } => 2.0 * velocity_m_per_s,
     };
     let mut collision = f64::INFINITY;
     let mut period = f64::INFINITY;

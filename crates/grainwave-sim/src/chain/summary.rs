@@ -195,11 +195,11 @@ pub fn describe(o: &Outcome) -> String {
     let s = &o.plan.spec;
     let shape = s.species[s.bead_species[1] as usize].shape.name();
     let exc = match s.excitation {
-        grainwave_dem::chain::Excitation::Striker { velocity_m_s, .. } => {
-            format!("struck at {velocity_m_s} m/s")
+        grainwave_dem::chain::Excitation::Striker { velocity_m_per_s, .. } => {
+            format!("struck at {velocity_m_per_s} m/s")
         }
-        grainwave_dem::chain::Excitation::Piston { velocity_m_s } => {
-            format!("driven by a piston at {velocity_m_s} m/s")
+        grainwave_dem::chain::Excitation::Piston { velocity_m_per_s } => {
+            format!("driven by a piston at {velocity_m_per_s} m/s")
         }
     };
     let comp = if s.precompression_n > 0.0 {
@@ -326,7 +326,7 @@ pub fn build(o: &Outcome) -> Summary {
             _ => None,
         },
         piston_velocity_m_per_s: match plan.spec.excitation {
-            grainwave_dem::chain::Excitation::Piston { velocity_m_s } => Some(velocity_m_s),
+            grainwave_dem::chain::Excitation::Piston { velocity_m_per_s } => Some(velocity_m_per_s),
             _ => None,
         },
         contacts,

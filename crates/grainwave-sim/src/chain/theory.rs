@@ -114,7 +114,7 @@ fn static_state(layout: &ChainLayout) -> Option<(f64, f64)> {
 }
 
 fn first_collision(spec: &ChainSpec, layout: &ChainLayout) -> Option<th::collision::Collision> {
-    let Excitation::Striker { velocity_m_s: v, .. } = spec.excitation else {
+    let Excitation::Striker { velocity_m_per_s: v, .. } = spec.excitation else {
         return None;
     };
     if layout.static_overlap[0] > 0.0 {
@@ -196,15 +196,15 @@ pub fn report(
             Some(PairLaw::Line(_)) | None => {}
         }
     }
-    if let (Some(d), Excitation::Striker { velocity_m_s, .. }) = (gap, spec.excitation)
+    if let (Some(d), Excitation::Striker { velocity_m_per_s, .. }) = (gap, spec.excitation)
         && d > 0.0
         && let Some(tc) = t.contact_time_s
     {
-        t.gap_model_speed_m_per_s = th::gap::gap_model_speed(d, u.radius, tc, velocity_m_s)
+        t.gap_model_speed_m_per_s = th::gap::gap_model_speed(d, u.radius, tc, velocity_m_per_s)
             .ok()
             .and_then(|g| g.speed());
     }
-    if let Excitation::Piston { velocity_m_s: up } = spec.excitation
+    if let Excitation::Piston { velocity_m_per_s: up } = spec.excitation
         && gap.is_none_or(|g| g <= 0.0)
     {
         let (f0, d0) = stat.unwrap_or((0.0, 0.0));

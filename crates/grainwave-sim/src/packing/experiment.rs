@@ -102,7 +102,7 @@ pub fn run_with<const D: usize>(
     let front = wave_obs
         .slabs
         .as_ref()
-        .map(|sl| waves::front_summary(loaded, sl, plan.excitation_speed_m_s))
+        .map(|sl| waves::front_summary(loaded, sl, plan.excitation_speed_m_per_s))
         .map(|(f, a)| match &shock {
             Some(p) => (f.with_shock_theory(p), a),
             None => (f, a),

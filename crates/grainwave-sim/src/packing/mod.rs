@@ -53,10 +53,10 @@ pub struct Plan<const D: usize> {
     /// contact time scales at the characteristic speed
     pub timescales: ContactTimescales,
     /// the speed open contacts are timed at [m/s]
-    pub characteristic_speed_m_s: f64,
+    pub characteristic_speed_m_per_s: f64,
     /// the fastest speed the excitation gives (piston, shaker, struck or dropped body,
     /// initial velocities) [m/s]
-    pub excitation_speed_m_s: f64,
+    pub excitation_speed_m_per_s: f64,
     /// where the particles came from
     pub source: String,
     /// warnings for the console and the summary
@@ -92,7 +92,7 @@ pub fn plan<const D: usize>(loaded: &Loaded, opts: &Options) -> Result<Plan<D>, 
         .as_ref()
         .map(|b| b.size.iter().copied().fold(0.0, f64::max))
         .unwrap_or(0.0);
-    let v_char = setup.characteristic_speed_m_s.max((2.0 * g * height).sqrt());
+    let v_char = setup.characteristic_speed_m_per_s.max((2.0 * g * height).sqrt());
     let timescales = sys.contact_timescales(v_char);
     // a fast body shrinks the step rather than tunnelling (crate::step)
     let step = crate::step::choose(&crate::step::StepRequest {
@@ -182,8 +182,8 @@ pub fn plan<const D: usize>(loaded: &Loaded, opts: &Options) -> Result<Plan<D>, 
         steps,
         sample_every,
         timescales,
-        characteristic_speed_m_s: v_char,
-        excitation_speed_m_s: setup.characteristic_speed_m_s,
+        characteristic_speed_m_per_s: v_char,
+        excitation_speed_m_per_s: setup.characteristic_speed_m_per_s,
         source: setup.source,
         warnings,
         prepare,

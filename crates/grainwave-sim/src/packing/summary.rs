@@ -164,8 +164,8 @@ pub fn build<const D: usize>(o: &Outcome<D>) -> PackingSummary {
         timestep_s: plan.dt_s,
         timestep_auto: plan.dt_auto,
         contact_time_s: plan.timescales.contact_time(),
-        characteristic_speed_m_per_s: plan.characteristic_speed_m_s,
-        excitation_speed_m_per_s: plan.excitation_speed_m_s,
+        characteristic_speed_m_per_s: plan.characteristic_speed_m_per_s,
+        excitation_speed_m_per_s: plan.excitation_speed_m_per_s,
         duration_s: sys.time,
         wall_seconds: o.wall_seconds,
         particle_steps_per_second: if o.wall_seconds > 0.0 {

@@ -322,7 +322,7 @@ fn excitation(l: &Loaded) -> Result<Excitation, ScenarioError> {
                 ));
             }
             Excitation::Striker {
-                velocity_m_s: st.velocity,
+                velocity_m_per_s: st.velocity,
                 mass_kg: match st.mass {
                     StrikerMass::Bead => None,
                     StrikerMass::Value(m) => Some(m),
@@ -337,7 +337,7 @@ fn excitation(l: &Loaded) -> Result<Excitation, ScenarioError> {
                 ));
             }
             Excitation::Piston {
-                velocity_m_s: p.velocity,
+                velocity_m_per_s: p.velocity,
             }
         }
         _ => return Err(l.error_at("striker", "give exactly one of [striker] and [piston]")),

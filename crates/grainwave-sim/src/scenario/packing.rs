@@ -22,7 +22,7 @@ pub struct PackingSetup<const D: usize> {
     /// integrator
     pub integrator: Integrator,
     /// the fastest speed the excitation can give a particle [m/s] (for the automatic step)
-    pub characteristic_speed_m_s: f64,
+    pub characteristic_speed_m_per_s: f64,
     /// where the particles came from
     pub source: String,
     /// the particles `[prepare.lattice]` / `[prepare.mixture]` placed, when any
@@ -150,7 +150,7 @@ pub fn to_packing<const D: usize>(l: &Loaded, base_dir: &Path) -> Result<Packing
     Ok(PackingSetup {
         builder: b,
         integrator,
-        characteristic_speed_m_s: speed,
+        characteristic_speed_m_per_s: speed,
         source: sources.join(", "),
         generated,
     })

@@ -165,7 +165,7 @@ fn wall_motion<const D: usize>(
                 target_force_n: target,
                 gain: w.gain.value(),
                 alpha: w.alpha,
-                max_speed_m_s: max,
+                max_speed_m_per_s: max,
             })
         }
     })
@@ -228,7 +228,7 @@ fn free_motion<const D: usize>(
     Ok(WallMotion::Free {
         mass_kg,
         external_force_n,
-        initial_speed_m_s: initial,
+        initial_speed_m_per_s: initial,
     })
 }
 

@@ -424,7 +424,7 @@ pub fn run_steps<const D: usize>(
         .as_ref()
         .map(|b| b.size.iter().copied().fold(0.0, f64::max))
         .unwrap_or(0.0);
-    let v_base = setup.characteristic_speed_m_s.max((2.0 * g * height).sqrt());
+    let v_base = setup.characteristic_speed_m_per_s.max((2.0 * g * height).sqrt());
     // a usable step for states that never move (FIRE chooses its own)
     if set_timestep(l, &mut sys, v_base.max(0.1), "prepare").is_err() {
         sys.dt = 1.0;
@@ -491,7 +491,7 @@ pub fn run_steps<const D: usize>(
                 };
                 opts.target_force_n = walls.iter().map(|&w| wall_force(&sys, w, p)).collect();
                 opts.walls = walls;
-                set_timestep(l, &mut sys, v_base.max(opts.max_speed_m_s), &key)?;
+                set_timestep(l, &mut sys, v_base.max(opts.max_speed_m_per_s), &key)?;
                 json(compress_walls(&mut sys, &opts).map_err(err)?)
             }
             Plan::Tap { taps, speed, settle } => {
@@ -514,7 +514,7 @@ pub fn run_steps<const D: usize>(
                 opts.target_force_n = walls.iter().map(|&w| wall_force(&sys, w, high)).collect();
                 let low_n: Vec<f64> = walls.iter().map(|&w| wall_force(&sys, w, low)).collect();
                 opts.walls = walls;
-                set_timestep(l, &mut sys, v_base.max(opts.max_speed_m_s), &key)?;
+                set_timestep(l, &mut sys, v_base.max(opts.max_speed_m_per_s), &key)?;
                 json(relax::cycle_walls(&mut sys, cycles, &opts, &low_n).map_err(err)?)
             }
             Plan::StrainCurve { axis, strains, fire } => {

@@ -123,12 +123,12 @@ impl Step<'_> {
             target_force_n: vec![0.0; target],
             damping: s.damping.unwrap_or(0.2),
             alpha: 0.002,
-            max_speed_m_s: s.speed.unwrap_or(0.05),
+            max_speed_m_per_s: s.speed.unwrap_or(0.05),
             tolerance: s.tolerance,
             kinetic_tolerance: 1e-6,
             max_time_s: s.max_time.unwrap_or(10.0),
         };
-        positive(l, &self.key("speed"), o.max_speed_m_s, "m/s")?;
+        positive(l, &self.key("speed"), o.max_speed_m_per_s, "m/s")?;
         positive(l, &self.key("max_time"), o.max_time_s, "s")?;
         if !(0.0..1.0).contains(&o.damping) {
             return Err(l.error_at(
