@@ -5,7 +5,8 @@ Filters with SciPy's semantics: :func:`butter`, :func:`sosfilt`, :func:`sosfilt_
 :func:`classic_sta_lta`, :func:`recursive_sta_lta`, :func:`trigger_onset`,
 :func:`aic_simple`; every tof picker on a conditioned trace: :func:`pick`, :func:`pick_pair`.
 Records and time of flight: :class:`Record`, :func:`read_record`, :func:`tof`,
-:func:`tof_batch`; fits of speed against amplitude: :func:`fit`, :func:`bin`.
+:func:`tof_batch`; fits of speed against amplitude: :func:`fit`, :func:`bin`; pressure
+logs and flight phases: :func:`pressure`.
 """
 from __future__ import annotations
 
@@ -21,6 +22,7 @@ from ._grainwave import (
     pick,
     pick_pair,
     picker_names,
+    pressure,
     read_record,
     recursive_sta_lta,
     sosfilt,
@@ -58,6 +60,7 @@ __all__ = [
     "tof_batch",
     "fit",
     "bin",
+    "pressure",
     "picker_names",
     "filter_names",
     "PICKERS",

@@ -21,6 +21,7 @@ pub mod convert;
 pub mod errors;
 pub mod inversion;
 pub mod photoelastic;
+pub mod pressure;
 pub mod progress;
 pub mod record;
 pub mod run;
@@ -54,6 +55,9 @@ mod _grainwave {
         aic_simple, butter, butterworth, classic_sta_lta, pick, pick_pair, recursive_sta_lta, sosfilt,
         sosfilt_zi, sosfiltfilt, trigger_onset,
     };
+
+    #[pymodule_export]
+    use crate::pressure::pressure;
 
     #[pymodule_export]
     use crate::tof::{bin, filter_names, fit, picker_names, tof, tof_batch};

@@ -18,7 +18,8 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
 use std::path::{Path, PathBuf};
 
-fn path_of(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<PathBuf> {
+/// The path of a str or os.PathLike.
+pub(crate) fn path_of(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<PathBuf> {
     let s: String = py.import("os")?.call_method1("fspath", (obj,))?.extract()?;
     Ok(PathBuf::from(s))
 }

@@ -5,6 +5,9 @@
 //!   duration) or from a phase table.
 //! - [`PressureLog::calibrated`], [`attach`]: calibration to pressure and the pressure and
 //!   phase at a record's time.
+//! - [`outputs`]: the tables of `grainwave pressure` (`pressure.csv`, `phases.csv`, the
+//!   channel statistics of `summary.json`).
+pub mod outputs;
 pub mod phases;
 pub mod picolog;
 

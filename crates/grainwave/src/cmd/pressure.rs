@@ -3,7 +3,7 @@
 //! to the records of a `results.csv`. See `docs/tof.md`.
 use grainwave_io::outdir::OutDir;
 use grainwave_signal::config::{TimeSpec, TofConfig};
-use grainwave_signal::pressure::{Context, interpolate};
+use grainwave_signal::pressure::{Context, outputs};
 use grainwave_signal::{plots, results};
 use std::path::{Path, PathBuf};
 
@@ -56,7 +56,6 @@ pub struct Args {
     pub quiet: bool,
 }
 
-/// Rounds to a microsecond (durations from differences of absolute times).
 /// The flag that sets each `[pressure]` key (for errors found after the flags are applied).
 const FLAG_OF_KEY: [(&str, &str); 7] = [
     ("pressure.gain", "--gain"),
@@ -67,10 +66,6 @@ const FLAG_OF_KEY: [(&str, &str); 7] = [
     ("pressure.start_time", "--start-time"),
     ("pressure.clock_offset_s", "--clock-offset-s"),
 ];
-
-fn round_us(v: f64) -> f64 {
-    (v * 1e6).round() / 1e6
-}
 
 /// Runs the command.
 pub fn run(args: Args) -> miette::Result<()> {
@@ -125,86 +120,9 @@ pub fn run(args: Args) -> miette::Result<()> {
         .then(|| ctx.log.column(&cfg.gravity_channel))
         .flatten();
     let done = (|| -> miette::Result<Option<usize>> {
-        // pressure.csv: time, per channel, gravity, phase
-        let t0 = cal.t_unix_s.first().copied().unwrap_or(0.0);
-        let mut text = String::from("time,t_s");
-        for n in &cal.names {
-            text.push_str(&format!(",{n} [{}]", cal.unit));
-        }
-        if let Some(g) = gravity {
-            text.push_str(&format!(",{} [{}]", ctx.log.names[g], ctx.log.units[g]));
-        }
-        text.push_str(",phase\n");
-        for (i, &t) in cal.t_unix_s.iter().enumerate() {
-            text.push_str(&grainwave_signal::time::format_iso(t));
-            text.push(',');
-            text.push_str(&results::num(round_us(t - t0)));
-            for v in &cal.values {
-                text.push(',');
-                if v[i].is_finite() {
-                    text.push_str(&results::num(v[i]));
-                }
-            }
-            if let Some(g) = gravity {
-                text.push(',');
-                let v = ctx.log.values[g][i];
-                if v.is_finite() {
-                    text.push_str(&results::num(v));
-                }
-            }
-            text.push(',');
-            if let Some(p) = ctx
-                .phases
-                .iter()
-                .find(|p| t >= p.start_unix_s && t < p.end_unix_s)
-            {
-                text.push_str(&p.label);
-            }
-            text.push('\n');
-        }
+        let text = outputs::pressure_csv(&ctx, gravity);
         grainwave_io::atomic::write(&out.file("pressure.csv"), text.as_bytes())?;
-        // phases.csv with the mean pressure of each channel per phase
-        let mut ph = String::from("start,end,duration_s,phase,parabola");
-        for n in &cal.names {
-            ph.push_str(&format!(",mean {n} [{}]", cal.unit));
-        }
-        ph.push('\n');
-        let mut phase_rows = Vec::new();
-        for p in &ctx.phases {
-            ph.push_str(&format!(
-                "{},{},{},{},{}",
-                grainwave_signal::time::format_iso(p.start_unix_s),
-                grainwave_signal::time::format_iso(p.end_unix_s),
-                results::num(round_us(p.end_unix_s - p.start_unix_s)),
-                p.label,
-                p.parabola.map(|k| k.to_string()).unwrap_or_default()
-            ));
-            let mut means = Vec::new();
-            for v in &cal.values {
-                let sel: Vec<f64> = cal
-                    .t_unix_s
-                    .iter()
-                    .zip(v)
-                    .filter(|(t, x)| **t >= p.start_unix_s && **t < p.end_unix_s && x.is_finite())
-                    .map(|(_, x)| *x)
-                    .collect();
-                let m = (!sel.is_empty()).then(|| sel.iter().sum::<f64>() / sel.len() as f64);
-                ph.push(',');
-                if let Some(m) = m {
-                    ph.push_str(&results::num(m));
-                }
-                means.push(m);
-            }
-            ph.push('\n');
-            phase_rows.push(serde_json::json!({
-                "start": grainwave_signal::time::format_iso(p.start_unix_s),
-                "end": grainwave_signal::time::format_iso(p.end_unix_s),
-                "duration_s": round_us(p.end_unix_s - p.start_unix_s),
-                "phase": p.label,
-                "parabola": p.parabola,
-                "mean_pressure": means,
-            }));
-        }
+        let (ph, phase_rows) = outputs::phases_table(&ctx);
         grainwave_io::atomic::write(&out.file("phases.csv"), ph.as_bytes())?;
         // attach to results
         let mut attached = None;
@@ -219,13 +137,7 @@ pub fn run(args: Args) -> miette::Result<()> {
             results::write(&out.file("results_with_pressure.csv"), &rs)?;
         }
         if !args.no_plots && !cal.t_unix_s.is_empty() {
-            let g: Option<(Vec<f64>, Vec<f64>)> = gravity.map(|g| {
-                let scale = grainwave_signal::pressure::phases::gravity_scale(&ctx.log.units[g]);
-                (
-                    ctx.log.t_unix_s.iter().map(|t| t + cfg.clock_offset_s).collect(),
-                    ctx.log.values[g].iter().map(|v| v * scale).collect(),
-                )
-            });
+            let g = gravity.map(|g| outputs::gravity_series(&ctx, g, cfg.clock_offset_s));
             plots::pressure(
                 out.path(),
                 "pressure",
@@ -235,23 +147,7 @@ pub fn run(args: Args) -> miette::Result<()> {
                 &format!("Pressure: {}", args.log.display()),
             )?;
         }
-        let stats: Vec<serde_json::Value> = cal
-            .names
-            .iter()
-            .zip(&cal.values)
-            .map(|(n, v)| {
-                let f: Vec<f64> = v.iter().copied().filter(|x| x.is_finite()).collect();
-                let mean = (!f.is_empty()).then(|| f.iter().sum::<f64>() / f.len() as f64);
-                serde_json::json!({
-                    "channel": n,
-                    "samples": f.len(),
-                    "mean": mean,
-                    "min": f.iter().copied().reduce(f64::min),
-                    "max": f.iter().copied().reduce(f64::max),
-                    "at_start": interpolate(&cal.t_unix_s, v, t0),
-                })
-            })
-            .collect();
+        let stats = outputs::channel_stats(&ctx);
         grainwave_io::json::write_pretty(
             &out.file("summary.json"),
             &serde_json::json!({
@@ -282,7 +178,7 @@ pub fn run(args: Args) -> miette::Result<()> {
     };
     let dir = out.commit()?;
     if !args.quiet {
-        let counts = ["0g", "1g", "1.8g"].map(|l| ctx.phases.iter().filter(|p| p.label == l).count());
+        let counts = outputs::phase_counts(&ctx);
         println!(
             "{} samples of {} channel(s); phases ({}): {} × 0g, {} × 1g, {} × 1.8g",
             cal.t_unix_s.len(),
