@@ -34,7 +34,9 @@ impl Excitation {
     /// The excitation speed [m/s].
     pub fn speed(&self) -> f64 {
         match *self {
-            Excitation::Striker { velocity_m_per_s, .. } | Excitation::Piston { velocity_m_per_s } => velocity_m_per_s,
+            Excitation::Striker { velocity_m_per_s, .. } | Excitation::Piston { velocity_m_per_s } => {
+                velocity_m_per_s
+            }
         }
     }
 }

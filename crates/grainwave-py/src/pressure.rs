@@ -53,7 +53,10 @@ pub fn pressure<'py>(
     d.set_item("channels", chans)?;
     match gravity {
         // one value per sample of t_unix_s (same rows of the log)
-        Some(g) => d.set_item("gravity_g", arr1(py, outputs::gravity_series(&ctx, g, cfg.clock_offset_s).1))?,
+        Some(g) => d.set_item(
+            "gravity_g",
+            arr1(py, outputs::gravity_series(&ctx, g, cfg.clock_offset_s).1),
+        )?,
         None => d.set_item("gravity_g", py.None())?,
     }
     let (_, rows) = outputs::phases_table(&ctx);

@@ -66,7 +66,8 @@ impl<const D: usize> Wall<D> {
         motion.validate(&name)?;
         let speed_n = match &motion {
             WallMotion::Free {
-                initial_speed_m_per_s, ..
+                initial_speed_m_per_s,
+                ..
             } => *initial_speed_m_per_s,
             _ => 0.0,
         };

@@ -217,7 +217,10 @@ mod tests {
     fn phases_table_and_stats_agree_with_the_samples() {
         let ctx = context();
         let (text, rows) = phases_table(&ctx);
-        assert_eq!(text.lines().next(), Some("start,end,duration_s,phase,parabola,mean A [kPa]"));
+        assert_eq!(
+            text.lines().next(),
+            Some("start,end,duration_s,phase,parabola,mean A [kPa]")
+        );
         assert!(text.lines().nth(1).unwrap().ends_with(",0.15,1g,1,10"));
         assert_eq!(rows[1]["mean_pressure"][0], 35.0);
         assert_eq!(rows[1]["duration_s"], 0.2);

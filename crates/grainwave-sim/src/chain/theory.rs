@@ -114,7 +114,10 @@ fn static_state(layout: &ChainLayout) -> Option<(f64, f64)> {
 }
 
 fn first_collision(spec: &ChainSpec, layout: &ChainLayout) -> Option<th::collision::Collision> {
-    let Excitation::Striker { velocity_m_per_s: v, .. } = spec.excitation else {
+    let Excitation::Striker {
+        velocity_m_per_s: v, ..
+    } = spec.excitation
+    else {
         return None;
     };
     if layout.static_overlap[0] > 0.0 {
