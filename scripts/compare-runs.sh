@@ -5,11 +5,12 @@
 #
 #   scripts/compare-runs.sh OLD_BINARY NEW_BINARY [WORK_FOLDER]
 #
-# The three runs (issue 19's refactoring check):
+# The runs (issue 19's refactoring check):
 #   1. examples/thesis/hertz_chain.toml (the whole run);
 #   2. examples/waves/photoelastic_cell.toml with --set simulation.duration=0.002;
 #   3. grainwave tof on 60 records of the synthetic flight of examples/tof (made by the
-#      grainwave-signal example `synth_records`, built here in release mode).
+#      grainwave-signal example `synth_records`, built here in release mode);
+#   4. grainwave pressure on that data set's pressure log, attached to run 3's results.csv.
 # Exit status 0 when every file matches; otherwise the differences are printed.
 set -euo pipefail
 old=$(realpath "$1")
@@ -32,6 +33,8 @@ for tag in old new; do
   "$bin" run examples/waves/photoelastic_cell.toml --set simulation.duration=0.002 \
     --out "$work/$tag/photoelastic_cell" >/dev/null
   "$bin" tof "$work/tof-data/records" --out "$work/$tag/tof" >/dev/null
+  "$bin" pressure "$work/tof-data/pressure.csv" --config "$work/tof-data/records/tof.toml" \
+    --results "$work/$tag/tof/results.csv" --out "$work/$tag/pressure" --no-plots -q >/dev/null
 done
 
 python3 "$root/scripts/compare_outputs.py" "$work/old" "$work/new"
