@@ -9,7 +9,11 @@
 # GRAINWAVE_BEFORE (optional: a second grainwave binary, e.g. built from an earlier commit;
 # each repetition then also runs it, interleaved, on the packing and on `grainwave bench
 # chain`, and the tables compare the two),
-# RESULTS (a file to which the table is also written).
+# RESULTS (a file to which the table is also written),
+# FRICTION (optional: a friction coefficient μ > 0; both codes then run the frictional
+# elastic deck, grainwave with `--friction μ --velocity-arm radius` and LAMMPS with
+# bench/in.friction (`tangential mindlin_rescale/force NULL 0.0 μ`); the kinetic energies are
+# translational, LAMMPS's `ke`, and each run line also shows the rotational energy).
 #
 # Prints one line per run, then a table: code, threads, median particle-steps/s (min–max),
 # ratio to LAMMPS at the same thread count, grainwave's scaling over its own single-thread
@@ -28,6 +32,15 @@ DIR=${PACKING_DIR:-$ROOT/../shared/bench/packing}
 GW=${GRAINWAVE:-$ROOT/target/release/grainwave}
 
 die() { echo "vs-lammps: $*" >&2; exit 1; }
+FRICTION=${FRICTION:-}
+GW_CONTACT=()
+LMP_DECK=(-in in.packing)
+if [ -n "$FRICTION" ]; then
+    awk -v m="$FRICTION" 'BEGIN {exit !(m ~ /^[0-9]*\.?[0-9]+([eE][-+]?[0-9]+)?$/ && m + 0 > 0)}' ||
+        die "FRICTION must be a number > 0, got '$FRICTION'"
+    GW_CONTACT=(--friction "$FRICTION" --velocity-arm radius)
+    LMP_DECK=(-in "$ROOT/bench/in.friction" -var mu "$FRICTION")
+fi
 case $STEPS in '' | *[!0-9]* | 0) die "STEPS must be a positive integer, got '$STEPS'" ;; esac
 case $REPS in '' | *[!0-9]* | 0) die "REPS must be a positive integer, got '$REPS'" ;; esac
 for t in "${THREADS[@]}"; do
@@ -62,17 +75,18 @@ GWB=${GRAINWAVE_BEFORE:-}
 run_grainwave() { # threads rep [label binary]
     local code=${3:-grainwave} bin=${4:-$GW}
     local out=$TMP/$code-$1-$2.json
-    "$bin" bench packing "$DIR/packing.csv" --steps "$STEPS" --threads "$1" --json >"$out" ||
+    "$bin" bench packing "$DIR/packing.csv" --steps "$STEPS" --threads "$1" ${GW_CONTACT[@]+"${GW_CONTACT[@]}"} --json >"$out" ||
         die "$code failed (threads $1)"
-    local pss ke err rb cpu
+    local pss ke err rb cpu rot
     pss=$(json_num particle_steps_per_second "$out")
+    rot=$(json_num rotational_energy_j "$out")
     ke=$(json_num kinetic_energy_j "$out")
     err=$(json_num relative_energy_error "$out")
     rb=$(json_num neighbor_rebuilds "$out")
     cpu=$(json_num particle_steps_per_cpu_second_per_thread "$out")
     echo "$code $1 $pss $ke ${cpu:-nan}" >>"$RAW"
-    printf '  %-10s threads %d  rep %d: %.4g particle-steps/s, KE %.10g J, energy error %.2g, %d rebuilds\n' \
-        "$code" "$1" "$2" "$pss" "$ke" "$err" "$rb" >&2
+    printf '  %-10s threads %d  rep %d: %.4g particle-steps/s, KE %.10g J (rotational %.10g J), energy error %.2g, %d rebuilds\n' \
+        "$code" "$1" "$2" "$pss" "$ke" "${rot:-0}" "$err" "$rb" >&2
 }
 
 run_chain() { # rep label binary: `grainwave bench chain` (100 beads, measured every step)
@@ -87,16 +101,19 @@ run_chain() { # rep label binary: `grainwave bench chain` (100 beads, measured e
 run_lammps() { # ranks rep
     local out=$TMP/lmp-$1-$2.txt
     if [ "$1" = 1 ]; then
-        (cd "$DIR" && OMP_NUM_THREADS=1 lmp -in in.packing -var nsteps "$STEPS" -log none -nocite) >"$out" 2>&1 ||
+        (cd "$DIR" && OMP_NUM_THREADS=1 lmp "${LMP_DECK[@]}" -var nsteps "$STEPS" -log none -nocite) >"$out" 2>&1 ||
             die "LAMMPS failed (1 rank): $(tail -3 "$out")"
     else
-        (cd "$DIR" && OMP_NUM_THREADS=1 "${MPIRUN[@]}" -np "$1" lmp -in in.packing -var nsteps "$STEPS" -log none -nocite) \
+        (cd "$DIR" && OMP_NUM_THREADS=1 "${MPIRUN[@]}" -np "$1" lmp "${LMP_DECK[@]}" -var nsteps "$STEPS" -log none -nocite) \
             >"$out" 2>&1 || die "LAMMPS failed ($1 ranks): $(tail -3 "$out")"
     fi
     # "Loop time of T on P procs for S steps with N atoms"; thermo line "S ke pe etotal"
+    # (frictional deck: "S ke erot pe")
     local t n ke
     read -r t n < <(awk '/^Loop time of/ {print $4, $(NF-1)}' "$out")
+    local rot
     ke=$(awk -v s="$STEPS" '$1 == s && NF == 4 {print $2}' "$out" | tail -1)
+    rot=$(awk -v s="$STEPS" '$1 == s && NF == 4 {print $3}' "$out" | tail -1)
     [ -n "$t" ] && [ -n "$ke" ] || die "cannot read LAMMPS's loop time or ke from its output: $(tail -3 "$out")"
     # "97.5% CPU use with 1 MPI tasks": each rank's CPU time over the wall time
     local pss pct cpu
@@ -104,10 +121,15 @@ run_lammps() { # ranks rep
     pss=$(awk -v t="$t" -v n="$n" -v s="$STEPS" 'BEGIN {printf "%.6e", n * s / t}')
     cpu=$(awk -v p="${pct:-0}" -v x="$pss" 'BEGIN {if (p > 0) printf "%.6e", x * 100 / p; else print "nan"}')
     echo "LAMMPS $1 $pss $ke $cpu" >>"$RAW"
-    printf '  LAMMPS     ranks   %d  rep %d: %.4g particle-steps/s, KE %s J (loop %s s)\n' "$1" "$2" "$pss" "$ke" "$t" >&2
+    if [ -n "$FRICTION" ]; then
+        printf '  LAMMPS     ranks   %d  rep %d: %.4g particle-steps/s, KE %s J (rotational %s J) (loop %s s)\n' "$1" "$2" "$pss" "$ke" "$rot" "$t" >&2
+    else
+        printf '  LAMMPS     ranks   %d  rep %d: %.4g particle-steps/s, KE %s J (loop %s s)\n' "$1" "$2" "$pss" "$ke" "$t" >&2
+    fi
 }
 
 echo "vs-lammps: $STEPS steps, $REPS repetitions, threads ${THREADS[*]}, $(nproc) cores, $(date -u +%FT%TZ)" >&2
+[ -z "$FRICTION" ] || echo "  frictional elastic deck: μ = $FRICTION (grainwave ${GW_CONTACT[*]}; LAMMPS bench/in.friction)" >&2
 echo "  grainwave $("$GW" --version 2>/dev/null | head -1), commit $(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo '?')" >&2
 echo "  $(lmp -h 2>/dev/null | grep -m1 'Large-scale' | sed 's/^ *//')" >&2
 for rep in $(seq 1 "$REPS"); do

@@ -124,6 +124,66 @@ pub struct PackingOptions {
     pub skin_m: f64,
     /// steps to run
     pub steps: u64,
+    /// Coulomb friction coefficient μ of the Mindlin tangential law (0: frictionless, no
+    /// tangential forces, the dense Hertz kernel)
+    pub friction: f64,
+    /// normal coefficient of restitution e (1: elastic), calibrated as `contact.restitution`
+    pub restitution: f64,
+    /// tangential dashpot as a fraction of the normal dashpot coefficient (LAMMPS's
+    /// `x_gamma_t` of `tangential mindlin`)
+    pub tangential_damping_ratio: f64,
+    /// rolling resistance μ_r (`contact.rolling`; grainwave's regularised constant torque
+    /// with ω₀ = 1 rad/s, not LAMMPS's `rolling sds`)
+    pub rolling_friction: f64,
+    /// lever arm of the rotational relative velocity (`contact_point`, grainwave's default,
+    /// or `radius`, LAMMPS's `pair granular`)
+    pub velocity_arm: grainwave_dem::contact::tangential::VelocityArm,
+}
+
+impl PackingOptions {
+    /// Whether the contact has friction, damping or rolling resistance (anything but the
+    /// frictionless elastic deck).
+    pub fn is_frictional_or_damped(&self) -> bool {
+        self.friction != 0.0
+            || self.restitution != 1.0
+            || self.tangential_damping_ratio != 0.0
+            || self.rolling_friction != 0.0
+    }
+
+    /// Checks the contact settings; the error names the option and what is valid.
+    pub fn validate(&self) -> Result<(), String> {
+        if !(self.friction.is_finite() && self.friction >= 0.0) {
+            return Err(format!(
+                "--friction = {}; it must be a finite number ≥ 0",
+                self.friction
+            ));
+        }
+        if !(self.restitution > 0.0 && self.restitution <= 1.0) {
+            return Err(format!(
+                "--restitution = {}; it must lie in (0, 1]",
+                self.restitution
+            ));
+        }
+        if !(self.tangential_damping_ratio.is_finite() && self.tangential_damping_ratio >= 0.0) {
+            return Err(format!(
+                "--tangential-damping = {}; it must be a finite number ≥ 0",
+                self.tangential_damping_ratio
+            ));
+        }
+        if !(self.rolling_friction.is_finite() && self.rolling_friction >= 0.0) {
+            return Err(format!(
+                "--rolling = {}; it must be a finite number ≥ 0",
+                self.rolling_friction
+            ));
+        }
+        if self.friction == 0.0 && (self.tangential_damping_ratio != 0.0 || self.rolling_friction != 0.0) {
+            return Err(
+                "--tangential-damping and --rolling act through the tangential law: give --friction > 0 too"
+                    .into(),
+            );
+        }
+        Ok(())
+    }
 }
 
 impl Default for PackingOptions {
@@ -136,6 +196,11 @@ impl Default for PackingOptions {
             timestep_s: 1e-8,
             skin_m: 3e-4,
             steps: 500,
+            friction: 0.0,
+            restitution: 1.0,
+            tangential_damping_ratio: 0.0,
+            rolling_friction: 0.0,
+            velocity_arm: Default::default(),
         }
     }
 }
@@ -163,6 +228,16 @@ pub struct PackingBench {
     pub periodic: bool,
     /// density used [kg/m³]
     pub density_kg_m3: f64,
+    /// friction coefficient μ (0: frictionless)
+    pub friction: f64,
+    /// normal coefficient of restitution
+    pub restitution: f64,
+    /// tangential dashpot / normal dashpot
+    pub tangential_damping_ratio: f64,
+    /// rolling resistance μ_r
+    pub rolling_friction: f64,
+    /// lever arm of the rotational relative velocity (`contact_point` or `radius`)
+    pub velocity_arm: String,
     /// reading the file [s]
     pub load_seconds: f64,
     /// building the system (ordering, neighbour list, first forces) [s]
@@ -189,13 +264,19 @@ pub struct PackingBench {
     pub cross_chunk_pairs: usize,
     /// ghost records of the chunks (distinct partners in later chunks)
     pub ghosts: usize,
-    /// translational kinetic energy before the first step [J]
+    /// translational kinetic energy Σ ½ m v² before the first step [J]
     pub kinetic_energy_initial_j: f64,
-    /// translational kinetic energy after the last step [J]
+    /// translational kinetic energy Σ ½ m v² after the last step [J] (LAMMPS's `ke`)
     pub kinetic_energy_j: f64,
-    /// elastic energy after the last step [J]
+    /// rotational kinetic energy Σ ½ I ω² after the last step [J] (LAMMPS's `compute
+    /// erotate/sphere`; 0 without friction)
+    pub rotational_energy_j: f64,
+    /// elastic energy after the last step (normal and tangential springs) [J]
     pub elastic_energy_j: f64,
-    /// |E − E₀| / |E₀| after the last step (E = kinetic + elastic)
+    /// energy dissipated by the dashpots and by sliding during the steps [J]
+    pub dissipated_energy_j: f64,
+    /// |E − E₀ + D| / |E₀| after the last step (E = kinetic (translational and rotational)
+    /// + elastic, D the dissipated energy)
     pub relative_energy_error: f64,
     /// bytes the engine holds (particles, neighbour lists, kernel buffers)
     pub engine_bytes: usize,
@@ -226,10 +307,15 @@ pub fn peak_rss_bytes() -> Option<u64> {
     Some(kb * 1024)
 }
 
-/// Loads the packing `path`, runs `opt.steps` frictionless elastic Hertz steps on the
-/// current rayon pool and reports the throughput and the physics (kinetic energy, energy error).
+/// Loads the packing `path`, runs `opt.steps` Hertz steps (frictionless and elastic by
+/// default; Mindlin friction, restitution damping and rolling resistance as `opt` says) on
+/// the current rayon pool and reports the throughput and the physics (kinetic energies,
+/// energy balance).
 pub fn packing(path: &std::path::Path, opt: &PackingOptions) -> Result<PackingBench, crate::RunError> {
+    use grainwave_dem::contact::tangential::{Rolling, TangentialModel};
     use grainwave_dem::{SimBox, SystemBuilder};
+    opt.validate()
+        .map_err(|m| grainwave_dem::DemError::invalid("bench packing", m))?;
     let t0 = std::time::Instant::now();
     let state = grainwave_io::benchfile::read(path)?;
     let load_seconds = t0.elapsed().as_secs_f64();
@@ -261,8 +347,21 @@ pub fn packing(path: &std::path::Path, opt: &PackingOptions) -> Result<PackingBe
     b.simbox(SimBox::new([0.0; 3], [l; 3], [periodic; 3])?)
         .dt(opt.timestep_s)
         .skin(opt.skin_m)
-        .contact(NormalModel::Hertz, 1.0)
-        .integrator(Integrator::VelocityVerlet);
+        .contact(NormalModel::Hertz, opt.restitution)
+        .integrator(Integrator::VelocityVerlet)
+        .velocity_arm(opt.velocity_arm);
+    if opt.friction > 0.0 {
+        b.tangential(
+            TangentialModel::Mindlin {
+                friction: opt.friction,
+                damping_ratio: opt.tangential_damping_ratio,
+            },
+            (opt.rolling_friction > 0.0).then_some(Rolling {
+                coefficient: opt.rolling_friction,
+                omega0: 1.0,
+            }),
+        );
+    }
     let mut sys = b.build()?;
     let build_seconds = t1.elapsed().as_secs_f64();
     let n = sys.particles.len();
@@ -270,7 +369,6 @@ pub fn packing(path: &std::path::Path, opt: &PackingOptions) -> Result<PackingBe
     let contacts = sys.contact_count();
     let builds0 = sys.neighbors().builds;
     let ke0 = sys.particles.kinetic_energy();
-    let e0 = sys.total_energy();
     let cpu0 = process_cpu_seconds();
     let start = std::time::Instant::now();
     // only the end state is looked at (as LAMMPS's `thermo` at the last step)
@@ -290,6 +388,11 @@ pub fn packing(path: &std::path::Path, opt: &PackingOptions) -> Result<PackingBe
         box_m: l,
         periodic,
         density_kg_m3: rho,
+        friction: opt.friction,
+        restitution: opt.restitution,
+        tangential_damping_ratio: opt.tangential_damping_ratio,
+        rolling_friction: opt.rolling_friction,
+        velocity_arm: opt.velocity_arm.name().to_string(),
         load_seconds,
         build_seconds,
         wall_seconds: wall,
@@ -305,9 +408,11 @@ pub fn packing(path: &std::path::Path, opt: &PackingOptions) -> Result<PackingBe
         cross_chunk_pairs: sys.neighbors().dense().remote_pairs(),
         ghosts: sys.neighbors().dense().ghosts(),
         kinetic_energy_initial_j: ke0,
-        kinetic_energy_j: sys.kinetic_energy(),
+        kinetic_energy_j: sys.particles.kinetic_energy(),
+        rotational_energy_j: sys.particles.rotational_energy(),
         elastic_energy_j: sys.elastic_energy(),
-        relative_energy_error: (sys.total_energy() - e0).abs() / e0.abs(),
+        dissipated_energy_j: sys.ledger().dissipated_j,
+        relative_energy_error: sys.energy_error() / sys.ledger().initial_j.abs(),
         engine_bytes: sys.memory_bytes(),
         peak_rss_bytes: peak,
         peak_rss_bytes_per_particle: peak.map(|p| p as f64 / n as f64),

@@ -130,6 +130,92 @@ fn tiny_packing_reports_throughput_and_conserves_energy() {
     }
 }
 
+/// Mindlin friction, restitution damping and rolling resistance on the tiny packing: the
+/// grains spin up (rotational energy appears only with friction), the dashpots dissipate,
+/// and kinetic (translational and rotational) + elastic energy + the dissipated energy stays
+/// the initial energy; two threads give the same numbers.
+#[test]
+fn frictional_and_damped_packings_balance_energy() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = tiny_packing(dir.path(), 3);
+    let f = f.to_str().unwrap();
+    let bench = |extra: &[&str]| {
+        let mut args = vec!["bench", "packing", f, "--steps", "300", "--json"];
+        args.extend_from_slice(extra);
+        json(&run(&args))
+    };
+    let plain = bench(&[]);
+    assert_eq!(num(&plain, "rotational_energy_j"), 0.0);
+    assert_eq!(num(&plain, "dissipated_energy_j"), 0.0);
+    assert_eq!(num(&plain, "friction"), 0.0);
+
+    let fr = bench(&["--friction", "0.5"]);
+    assert_eq!(num(&fr, "friction"), 0.5);
+    let rot = num(&fr, "rotational_energy_j");
+    assert!(
+        rot > 1e-6 * num(&fr, "kinetic_energy_j"),
+        "no spin with friction: {fr}"
+    );
+    assert!(num(&fr, "relative_energy_error") < 1e-6, "{fr}");
+    // the tangential forces change the translational motion
+    assert_ne!(num(&fr, "kinetic_energy_j"), num(&plain, "kinetic_energy_j"));
+
+    let damped = bench(&[
+        "--friction",
+        "0.5",
+        "--restitution",
+        "0.8",
+        "--tangential-damping",
+        "1",
+    ]);
+    let d = num(&damped, "dissipated_energy_j");
+    assert!(d > 0.0, "{damped}");
+    assert!(num(&damped, "relative_energy_error") < 1e-6, "{damped}");
+    let e =
+        |v: &Value| num(v, "kinetic_energy_j") + num(v, "rotational_energy_j") + num(v, "elastic_energy_j");
+    assert!(
+        e(&damped) < e(&fr),
+        "damping removes energy: {} vs {}",
+        e(&damped),
+        e(&fr)
+    );
+
+    let rolling = bench(&["--friction", "0.5", "--rolling", "0.1"]);
+    assert_eq!(num(&rolling, "rolling_friction"), 0.1);
+    assert!(num(&rolling, "relative_energy_error") < 1e-6, "{rolling}");
+
+    let two = bench(&["--friction", "0.5", "--restitution", "0.8", "--threads", "2"]);
+    let one = bench(&["--friction", "0.5", "--restitution", "0.8"]);
+    for key in ["kinetic_energy_j", "rotational_energy_j", "dissipated_energy_j"] {
+        let (a, b) = (num(&one, key), num(&two, key));
+        assert!(
+            (a - b).abs() <= 1e-12 * a.abs(),
+            "{key}: {a} vs {b} on two threads"
+        );
+    }
+
+    // the human-readable report names the contact
+    let o = run(&["bench", "packing", f, "--steps", "10", "--friction", "0.3"]);
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(text(&o).contains("Mindlin μ = 0.3"), "{}", text(&o));
+    assert!(text(&o).contains("rotational"), "{}", text(&o));
+
+    for (args, want) in [
+        (&["--tangential-damping", "0.5"][..], "--friction"),
+        (&["--rolling", "0.1"][..], "--friction"),
+        (&["--restitution", "0"][..], "--restitution"),
+        (&["--restitution", "1.5"][..], "--restitution"),
+        (&["--friction", "-1"][..], "--friction"),
+        (&["--velocity-arm", "centre"][..], "contact_point"),
+    ] {
+        let mut a = vec!["bench", "packing", f, "--steps", "10"];
+        a.extend_from_slice(args);
+        let o = run(&a);
+        assert!(!o.status.success(), "{args:?} accepted");
+        assert!(text(&o).contains(want), "{args:?}: {}", text(&o));
+    }
+}
+
 #[test]
 fn bad_input_is_reported() {
     let dir = tempfile::tempdir().unwrap();
@@ -222,4 +308,64 @@ fn shared_packing_matches_lammps() {
             "{threads} threads: the engine holds {engine} bytes per particle"
         );
     }
+}
+
+/// The shared state with Mindlin friction (μ = 0.5, elastic) against LAMMPS 29 Sep 2021 Update 2
+/// (Debian's `lammps` 20220106), `bench/in.friction` (`pair granular hertz/material 63e9 0.0 0.23
+/// tangential mindlin_rescale/force NULL 0.0 0.5`), run from `../shared/bench/packing` as
+/// `OMP_NUM_THREADS=1 lmp -in bench/in.friction -var nsteps 200 -log none`: after 200 steps
+/// `ke` = 0.00340717778155033 J and `c_erot` (compute erotate/sphere) = 4.17729897799172e-05
+/// J. With LAMMPS's lever arm (`--velocity-arm radius`) both agree to 1e-6 relative (the
+/// issue's bar; measured: 1.3e-10 and 2.7e-12); with grainwave's default arm (R − δ/2, the
+/// torque's) the rotational energy differs by about 1e-4, which shows the option is what
+/// makes the decks the same.
+#[test]
+fn shared_frictional_packing_matches_lammps() {
+    let f = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/bench/packing/packing.csv");
+    if !f.exists() {
+        eprintln!("skipped: {} not found", f.display());
+        return;
+    }
+    const LAMMPS_KE_J: f64 = 0.00340717778155033;
+    const LAMMPS_EROT_J: f64 = 4.17729897799172e-05;
+    let bench = |arm: &str| {
+        json(&run(&[
+            "bench",
+            "packing",
+            f.to_str().unwrap(),
+            "--steps",
+            "200",
+            "--friction",
+            "0.5",
+            "--velocity-arm",
+            arm,
+            "--json",
+        ]))
+    };
+    let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+    let v = bench("radius");
+    assert_eq!(v["velocity_arm"], "radius");
+    let (ke, rot) = (num(&v, "kinetic_energy_j"), num(&v, "rotational_energy_j"));
+    assert!(
+        rel(ke, LAMMPS_KE_J) < 1e-6,
+        "translational {ke:e} J vs LAMMPS {LAMMPS_KE_J:e} J"
+    );
+    assert!(
+        rel(rot, LAMMPS_EROT_J) < 1e-6,
+        "rotational {rot:e} J vs LAMMPS {LAMMPS_EROT_J:e} J"
+    );
+    assert!(num(&v, "relative_energy_error") < 1e-6, "{v}");
+
+    let d = bench("contact_point");
+    let (ke, rot) = (num(&d, "kinetic_energy_j"), num(&d, "rotational_energy_j"));
+    assert!(
+        rel(ke, LAMMPS_KE_J) < 2e-6,
+        "translational {ke:e} J vs LAMMPS {LAMMPS_KE_J:e} J"
+    );
+    let r = rel(rot, LAMMPS_EROT_J);
+    assert!(
+        (1e-5..1e-3).contains(&r),
+        "rotational {rot:e} J, {r:e} from LAMMPS's"
+    );
+    assert!(num(&d, "relative_energy_error") < 1e-6, "{d}");
 }

@@ -111,6 +111,7 @@ fn packing_input_errors_name_the_key() {
         (&["--set", "walls.0.mass=-1"], "walls.0.mass"),
         (&["--set", "species.0.material=steel"], "steel"),
         (&["--set", "contact.friction=-0.2"], "contact.friction"),
+        (&["--set", "contact.velocity_arm=centre"], "contact_point"),
         (&["--set", "simulation.dimension=3"], "dimension = 2"),
         (&["--set", "box.size=[0.01,0.01]"], "outside the box"),
         (&["--set", "striker.velocity=1"], "[striker]"),
@@ -191,4 +192,40 @@ plots = false
             "row {k} of state_final.csv"
         );
     }
+}
+
+/// `contact.velocity_arm = "radius"` (LAMMPS's lever arm) changes a frictional run, a little,
+/// and is kept in the resolved scenario.
+#[test]
+fn the_velocity_arm_reaches_the_engine() {
+    let tmp = tempfile::tempdir().unwrap();
+    let final_j = |arm: &str| {
+        let out = tmp.path().join(arm);
+        let ex = example("drop_on_disks.toml");
+        let set = format!("contact.velocity_arm={arm}");
+        let o = run(&[
+            "run",
+            ex.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "-q",
+            "--set",
+            &set,
+        ]);
+        assert!(o.status.success(), "{}", text(&o));
+        let resolved = std::fs::read_to_string(out.join("scenario.resolved.toml")).unwrap();
+        assert!(
+            resolved.contains(&format!("velocity_arm = \"{arm}\"")),
+            "{resolved}"
+        );
+        let s: Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+        s["energy"]["final_j"].as_f64().unwrap()
+    };
+    let (a, b) = (final_j("contact_point"), final_j("radius"));
+    assert_ne!(a, b, "the lever arm changed nothing");
+    assert!(
+        (a - b).abs() < 1e-6 * a.abs(),
+        "{a} vs {b}: the arms differ by δ/2 only"
+    );
 }

@@ -176,6 +176,7 @@ pub struct ContactLaws {
     power: Option<PowerLaw>,
     tangential: tangential::TangentialModel,
     rolling: Option<tangential::Rolling>,
+    velocity_arm: tangential::VelocityArm,
 }
 
 impl ContactLaws {
@@ -274,6 +275,7 @@ impl ContactLaws {
             power,
             tangential: tangential::TangentialModel::None,
             rolling: None,
+            velocity_arm: tangential::VelocityArm::ContactPoint,
         };
         laws.uniform = laws.find_uniform_kind();
         Ok(laws)
@@ -292,6 +294,17 @@ impl ContactLaws {
         self.tangential = t;
         self.rolling = rolling;
         Ok(self)
+    }
+
+    /// Sets the lever arm of the rotational relative velocity (default: the contact point).
+    pub fn with_velocity_arm(mut self, arm: tangential::VelocityArm) -> Self {
+        self.velocity_arm = arm;
+        self
+    }
+
+    /// The lever arm of the rotational relative velocity.
+    pub fn velocity_arm(&self) -> tangential::VelocityArm {
+        self.velocity_arm
     }
 
     /// The tangential law.

@@ -62,6 +62,46 @@ impl TangentialModel {
     }
 }
 
+/// The lever arm of the rotational part of the relative velocity at a contact,
+/// v_rel = v_i − v_j − (ℓ_i ω_i + ℓ_j ω_j) × n̂. The torque always uses the distance to the
+/// contact point, R − δ/2.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum VelocityArm {
+    /// ℓ = R − δ/2, the distance to the contact point, the same arm as the torque's: the
+    /// contact force's power is then exactly the kinetic energy it changes (default)
+    #[default]
+    ContactPoint,
+    /// ℓ = R, the full radius, as LAMMPS's `pair granular` (wr = R_iω_i + R_jω_j) while its
+    /// torque uses R − δ/2; for decks that must match LAMMPS to the last digits. The energy
+    /// ledger stays exact: the dissipation is booked with the contact-point velocity.
+    Radius,
+}
+
+impl VelocityArm {
+    /// The key's name (`contact.velocity_arm`, `--velocity-arm`).
+    pub fn name(self) -> &'static str {
+        match self {
+            VelocityArm::ContactPoint => "contact_point",
+            VelocityArm::Radius => "radius",
+        }
+    }
+
+    /// Parses a name; the error names what is valid.
+    pub fn parse(s: &str) -> Result<Self, DemError> {
+        match s {
+            "contact_point" => Ok(VelocityArm::ContactPoint),
+            "radius" => Ok(VelocityArm::Radius),
+            _ => Err(DemError::invalid(
+                "contact.velocity_arm",
+                format!(
+                    "\"{s}\"; valid: \"contact_point\" (R − δ/2, default) or \"radius\" (R, as LAMMPS pair granular)"
+                ),
+            )),
+        }
+    }
+}
+
 /// Shear modulus G = E/(2(1+ν)) [Pa].
 pub fn shear_modulus(m: &Material) -> f64 {
     m.young_modulus_pa / (2.0 * (1.0 + m.poisson_ratio))

@@ -4,7 +4,9 @@
 //!
 //! Geometry: n̂ = (x_i − x_j)/r points from j to i; the contact point lies R_i − δ/2 from i.
 //! Relative velocity there: v_rel = (v_i − v_j) − (R_i' ω_i + R_j' ω_j) × n̂ (R' = R − δ/2);
-//! v_t = v_rel − (v_rel·n̂)n̂. The tangential force F_t acts on i, −F_t on j; torques
+//! v_t = v_rel − (v_rel·n̂)n̂. With [`VelocityArm::Radius`] (LAMMPS's `pair granular`) the
+//! spring and dashpot see the velocity with the full radii R instead of R', while the power
+//! (and so the booked dissipation) keeps the contact-point velocity the torques act through. The tangential force F_t acts on i, −F_t on j; torques
 //! τ_i = −R_i' n̂ × F_t and τ_j = −R_j' n̂ × F_t.
 //!
 //! Dissipation is booked per contact and step to the order of velocity Verlet: the
@@ -15,7 +17,7 @@
 //! at the step's end instead (−G_{n+1}·v_rel,n+½ Δt) is a right-point rule, first order in Δt.
 use super::{ContactRecord, ForceTotals};
 use crate::contact::LawKernel;
-use crate::contact::tangential::Rolling;
+use crate::contact::tangential::{Rolling, VelocityArm};
 use crate::neighbor::{PairList, WallList};
 use crate::particles::Rotation;
 use crate::simbox::min_image;
@@ -70,7 +72,10 @@ pub struct Friction {
     pub damping_ratio: f64,
     /// rolling resistance, if any
     pub rolling: Option<Rolling>,
-    /// time step [s]
+    /// the lever arm of the rotational relative velocity the spring and dashpot see
+    pub arm: VelocityArm,
+    /// time step [s] of the spring increment −k_t v_t dt (0 for the force evaluation of a
+    /// build or refresh, which reads the springs without advancing them)
     pub dt: f64,
 }
 
@@ -310,6 +315,16 @@ pub fn pair_forces_frictional<const D: usize, L: LawKernel, const DAMP: bool, co
             ];
             let wxn = omega_cross(w_sum, &nn);
             let v_rel: [f64; D] = std::array::from_fn(|c| vel[c][i] - vel[c][j] - wxn[c]);
+            // the velocity the spring and dashpot see (LAMMPS: the full radii)
+            let v_spring = match fr.arm {
+                VelocityArm::ContactPoint => v_rel,
+                VelocityArm::Radius => {
+                    let (ai, aj) = (radius[i], radius[j]);
+                    let w = [0, 1, 2].map(|c| ai * wi[c] + aj * wj[c]);
+                    let wxn = omega_cross(w, &nn);
+                    std::array::from_fn(|c| vel[c][i] - vel[c][j] - wxn[c])
+                }
+            };
             let mut fnt = fel;
             let damp = if DAMP { list.damp[q] } else { 0.0 };
             if DAMP {
@@ -323,7 +338,7 @@ pub fn pair_forces_frictional<const D: usize, L: LawKernel, const DAMP: bool, co
                 &mut hist.ft[q],
                 &mut hist.a[q],
                 &nn,
-                &v_rel,
+                &v_spring,
                 kind_t,
                 list.kt.get(q).copied().unwrap_or(0.0),
                 delta,
@@ -445,6 +460,14 @@ pub fn wall_forces_frictional<const D: usize, L: LawKernel, const DAMP: bool, co
             let wi = omega_of(rot, i);
             let wxn = omega_cross([ri * wi[0], ri * wi[1], ri * wi[2]], &nn);
             let v_rel: [f64; D] = std::array::from_fn(|c| vel[c][i] - vw[c] - wxn[c]);
+            let v_spring = match fr.arm {
+                VelocityArm::ContactPoint => v_rel,
+                VelocityArm::Radius => {
+                    let a = radius[i];
+                    let wxn = omega_cross([a * wi[0], a * wi[1], a * wi[2]], &nn);
+                    std::array::from_fn(|c| vel[c][i] - vw[c] - wxn[c])
+                }
+            };
             let mut fnt = fel;
             let damp = if DAMP { list.damp[q] } else { 0.0 };
             if DAMP {
@@ -457,7 +480,7 @@ pub fn wall_forces_frictional<const D: usize, L: LawKernel, const DAMP: bool, co
                 &mut h.ft[q],
                 &mut h.a[q],
                 &nn,
-                &v_rel,
+                &v_spring,
                 kind,
                 list.kt.get(q).copied().unwrap_or(0.0),
                 delta,

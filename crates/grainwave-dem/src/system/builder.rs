@@ -1,6 +1,6 @@
 //! Assembling and checking a [`System`].
 use super::{EnergyLedger, System};
-use crate::contact::tangential::{Rolling, TangentialModel};
+use crate::contact::tangential::{Rolling, TangentialModel, VelocityArm};
 use crate::contact::{ContactLaws, NormalModel};
 use crate::forces::frictional::History;
 use crate::forces::{ContactRecord, ForceTotals};
@@ -22,6 +22,7 @@ pub struct SystemBuilder<const D: usize> {
     restitution: f64,
     tangential: TangentialModel,
     rolling: Option<Rolling>,
+    velocity_arm: VelocityArm,
     numerical_damping: f64,
     skin: Option<f64>,
     record_contacts: bool,
@@ -52,6 +53,7 @@ impl<const D: usize> SystemBuilder<D> {
             restitution: 1.0,
             tangential: TangentialModel::None,
             rolling: None,
+            velocity_arm: VelocityArm::ContactPoint,
             numerical_damping: 0.0,
             skin: None,
             record_contacts: false,
@@ -153,6 +155,13 @@ impl<const D: usize> SystemBuilder<D> {
     pub fn tangential(&mut self, t: TangentialModel, rolling: Option<Rolling>) -> &mut Self {
         self.tangential = t;
         self.rolling = rolling;
+        self
+    }
+
+    /// Sets the lever arm of the rotational part of the contact's relative velocity
+    /// (default [`VelocityArm::ContactPoint`]; [`VelocityArm::Radius`] matches LAMMPS).
+    pub fn velocity_arm(&mut self, arm: VelocityArm) -> &mut Self {
+        self.velocity_arm = arm;
         self
     }
 
@@ -320,7 +329,8 @@ impl<const D: usize> SystemBuilder<D> {
         }
         let wall_materials: Vec<Option<Material>> = self.walls.iter().map(|w| w.material).collect();
         let laws = ContactLaws::new(self.model, self.restitution, &self.species, &wall_materials)?
-            .with_tangential(self.tangential, self.rolling)?;
+            .with_tangential(self.tangential, self.rolling)?
+            .with_velocity_arm(self.velocity_arm);
         let mut particles = self.particles;
         let skin = self.skin.unwrap_or(0.2 * particles.min_radius());
         if !(skin.is_finite() && skin > 0.0) {
@@ -376,11 +386,12 @@ impl<const D: usize> SystemBuilder<D> {
             team: Default::default(),
             ke_groups: Vec::new(),
             ahead: None,
+            setup_forces: false,
         };
         sys.rebuild()?;
         sys.pair_map = None;
         sys.wall_maps = None;
-        sys.compute_forces();
+        sys.compute_setup_forces();
         if let Some((i, w)) = sys.totals.escaped {
             return Err(DemError::invalid(
                 format!("particle {}", sys.particles.tag[i]),

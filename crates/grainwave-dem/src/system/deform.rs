@@ -6,13 +6,13 @@ use crate::DemError;
 impl<const D: usize> System<D> {
     /// Re-evaluates everything derived from the state after the public fields (positions,
     /// velocities, walls, box) were edited: rebuilds the neighbour lists (carrying the
-    /// tangential history over), evaluates the forces and energies, and restarts the
+    /// tangential history over, not advancing it), evaluates the forces and energies, and restarts the
     /// energy ledger from the current total. The clock is kept.
     pub fn refresh(&mut self) -> Result<(), DemError> {
         self.rebuild()?;
         self.pair_map = None;
         self.wall_maps = None;
-        self.compute_forces();
+        self.compute_setup_forces();
         if let Some((i, w)) = self.totals.escaped {
             return Err(DemError::invalid(
                 format!("particle {}", self.particles.tag[i]),

@@ -23,6 +23,15 @@ impl<const D: usize> System<D> {
             && self.record.is_none()
     }
 
+    /// The forces of the current state outside a step (build, refresh): as
+    /// `compute_forces`, but the tangential springs keep their stored force (no
+    /// −k_t v_t dt increment), as LAMMPS's setup force call (`historyupdate = 0`).
+    pub(super) fn compute_setup_forces(&mut self) {
+        self.setup_forces = true;
+        self.compute_forces();
+        self.setup_forces = false;
+    }
+
     pub(super) fn compute_forces(&mut self) {
         let simd_chain = D == 1 && self.neighbors.is_chain();
         let frictional = self.laws.needs_rotation();
@@ -191,7 +200,9 @@ impl<const D: usize> System<D> {
                 _ => 0.0,
             },
             rolling: self.laws.rolling(),
-            dt: self.dt,
+            arm: self.laws.velocity_arm(),
+            // outside a step the springs are not advanced (compute_setup_forces)
+            dt: if self.setup_forces { 0.0 } else { self.dt },
         };
         let lists = &self.neighbors;
         let mut no_history = frictional::History::default();

@@ -115,6 +115,10 @@ pub struct System<const D: usize> {
     /// max |v| per component of the next step's first half, when the last step did it
     /// ([`System::advance`])
     ahead: Option<[f64; D]>,
+    /// true while the forces are evaluated outside a step ([`SystemBuilder::build`],
+    /// [`System::refresh`]): the tangential springs are read, not advanced by −k_t v_t dt
+    /// (LAMMPS's `historyupdate = 0` during setup), so a build or refresh adds no slip
+    pub(super) setup_forces: bool,
 }
 
 /// Smallest system whose step runs on several threads [particles].

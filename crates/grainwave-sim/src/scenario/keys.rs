@@ -339,6 +339,12 @@ pub const KEYS: &[KeyDoc] = &[
         "Below this relative angular speed the rolling torque ramps linearly to zero (no chatter at rest)."
     ),
     k!(
+        "contact.velocity_arm",
+        "—",
+        "\"contact_point\"",
+        "Lever arm of the rotational part of the relative velocity at a contact: \"contact_point\" (R − δ/2, the torque's arm; the contact force's power is exactly the kinetic energy it changes) or \"radius\" (R, as LAMMPS's pair granular, whose torque uses R − δ/2: use it to match a LAMMPS deck). Acts only with friction."
+    ),
+    k!(
         "species.name",
         "—",
         "required",

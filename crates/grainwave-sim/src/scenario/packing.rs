@@ -117,7 +117,9 @@ pub fn to_packing<const D: usize>(l: &Loaded, base_dir: &Path) -> Result<Packing
     let faces = packing_walls::add_walls(l, &mut b, g_max, &mut speed)?;
     // contact
     let (model, e, tangential, rolling) = contact_laws(l)?;
-    b.contact(model, e).tangential(tangential, rolling);
+    b.contact(model, e)
+        .tangential(tangential, rolling)
+        .velocity_arm(l.scenario.contact.velocity_arm);
     let nd = s.simulation.numerical_damping;
     if !(nd.is_finite() && (0.0..1.0).contains(&nd)) {
         return Err(l.error_at(

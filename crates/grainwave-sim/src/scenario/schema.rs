@@ -370,6 +370,10 @@ pub struct ContactSection {
     /// regularisation speed of the rolling torque [rad/s]
     #[serde(default = "one_f")]
     pub rolling_omega0: f64,
+    /// lever arm of the rotational relative velocity: "contact_point" (R − δ/2) or "radius"
+    /// (R, as LAMMPS's pair granular)
+    #[serde(default)]
+    pub velocity_arm: grainwave_dem::contact::tangential::VelocityArm,
 }
 
 fn no_tangential() -> TangentialName {
@@ -388,6 +392,7 @@ impl Default for ContactSection {
             tangential_damping: 0.0,
             rolling: 0.0,
             rolling_omega0: 1.0,
+            velocity_arm: Default::default(),
         }
     }
 }

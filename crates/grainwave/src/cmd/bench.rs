@@ -30,9 +30,10 @@ pub enum Which {
         #[arg(long)]
         json: bool,
     },
-    /// A dense packing of frictionless elastic Hertz spheres read from a state file
-    /// (`x,y,z,r,vx,vy,vz` with a `# box L periodic, rho R` comment line), with the material,
-    /// box and step of the LAMMPS deck `../shared/bench/packing/in.packing` by default.
+    /// A dense packing of Hertz spheres read from a state file (`x,y,z,r,vx,vy,vz` with a
+    /// `# box L periodic, rho R` comment line), with the material, box and step of the
+    /// LAMMPS deck `../shared/bench/packing/in.packing` by default: frictionless and elastic
+    /// unless --friction, --restitution, --tangential-damping or --rolling say otherwise.
     Packing(PackingArgs),
 }
 
@@ -68,6 +69,22 @@ pub struct PackingArgs {
     /// Verlet skin [m]
     #[arg(long, default_value_t = 3e-4, value_parser = crate::cmd::flags::positive)]
     pub skin: f64,
+    /// Coulomb friction coefficient μ of the Mindlin tangential law (0: frictionless)
+    #[arg(long, default_value_t = 0.0, value_parser = crate::cmd::flags::non_negative)]
+    pub friction: f64,
+    /// normal coefficient of restitution e, 0 < e ≤ 1 (1: elastic)
+    #[arg(long, default_value_t = 1.0, value_parser = crate::cmd::flags::fraction)]
+    pub restitution: f64,
+    /// tangential dashpot as a fraction of the normal one (needs --friction)
+    #[arg(long, default_value_t = 0.0, value_parser = crate::cmd::flags::non_negative)]
+    pub tangential_damping: f64,
+    /// rolling resistance μ_r (needs --friction)
+    #[arg(long, default_value_t = 0.0, value_parser = crate::cmd::flags::non_negative)]
+    pub rolling: f64,
+    /// lever arm of the rotational relative velocity: contact_point (R − δ/2, the torque's
+    /// arm) or radius (R, as LAMMPS's pair granular, to match its decks)
+    #[arg(long, default_value = "contact_point", value_parser = velocity_arm)]
+    pub velocity_arm: grainwave_dem::contact::tangential::VelocityArm,
     /// print JSON
     #[arg(long)]
     pub json: bool,
@@ -155,7 +172,13 @@ fn packing(a: PackingArgs) -> miette::Result<()> {
         timestep_s: a.dt,
         skin_m: a.skin,
         steps: a.steps,
+        friction: a.friction,
+        restitution: a.restitution,
+        tangential_damping_ratio: a.tangential_damping,
+        rolling_friction: a.rolling,
+        velocity_arm: a.velocity_arm,
     };
+    opt.validate().map_err(|m| miette::miette!("{m}"))?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(a.threads)
         .build()
@@ -191,6 +214,14 @@ fn packing(a: PackingArgs) -> miette::Result<()> {
             String::new()
         }
     );
+    if opt.is_frictional_or_damped() {
+        println!(
+            "  contact               Hertz, Mindlin μ = {}, restitution {}, tangential damping {}, rolling {}, velocity arm {}",
+            r.friction, r.restitution, r.tangential_damping_ratio, r.rolling_friction, r.velocity_arm
+        );
+    } else {
+        println!("  contact               Hertz, frictionless, elastic");
+    }
     println!(
         "  particle-steps/s      {:.4e}  ({:.3} s for the steps; load {:.2} s, build {:.2} s)",
         r.particle_steps_per_second, r.wall_seconds, r.load_seconds, r.build_seconds
@@ -200,9 +231,12 @@ fn packing(a: PackingArgs) -> miette::Result<()> {
     }
     println!("  neighbour rebuilds    {}", r.neighbor_rebuilds);
     println!(
-        "  kinetic energy        {:.8e} J  (initial {:.8e} J)",
-        r.kinetic_energy_j, r.kinetic_energy_initial_j
+        "  kinetic energy        {:.8e} J translational (initial {:.8e} J), {:.8e} J rotational",
+        r.kinetic_energy_j, r.kinetic_energy_initial_j, r.rotational_energy_j
     );
+    if r.dissipated_energy_j != 0.0 {
+        println!("  dissipated            {:.8e} J", r.dissipated_energy_j);
+    }
     println!("  relative energy error {:.3e}", r.relative_energy_error);
     match (r.peak_rss_bytes, r.peak_rss_bytes_per_particle) {
         (Some(b), Some(pp)) => println!(
@@ -216,4 +250,8 @@ fn packing(a: PackingArgs) -> miette::Result<()> {
         ),
     }
     Ok(())
+}
+
+fn velocity_arm(s: &str) -> Result<grainwave_dem::contact::tangential::VelocityArm, String> {
+    grainwave_dem::contact::tangential::VelocityArm::parse(s).map_err(|e| e.to_string())
 }
