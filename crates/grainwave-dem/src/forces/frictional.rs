@@ -18,9 +18,8 @@
 use super::{ContactRecord, ForceTotals};
 use crate::contact::LawKernel;
 use crate::contact::tangential::{Rolling, VelocityArm};
-use crate::neighbor::{PairList, WallList};
+use crate::neighbor::WallList;
 use crate::particles::Rotation;
-use crate::simbox::min_image;
 use crate::{Particles, Wall};
 
 /// Tangential force history of one list of contacts: F_t (D components), the contact
@@ -81,7 +80,7 @@ pub struct Friction {
 
 /// ω × n̂ for the rotation components of dimension D (2-D: ω along z).
 #[inline(always)]
-fn omega_cross<const D: usize>(w: [f64; 3], n: &[f64; D]) -> [f64; D] {
+pub(super) fn omega_cross<const D: usize>(w: [f64; 3], n: &[f64; D]) -> [f64; D] {
     let mut r = [0.0; D];
     if D == 2 {
         r[0] = -w[2] * n[1];
@@ -96,7 +95,7 @@ fn omega_cross<const D: usize>(w: [f64; 3], n: &[f64; D]) -> [f64; D] {
 
 /// a × b as a rotation vector (2-D: z only).
 #[inline(always)]
-fn cross<const D: usize>(a: &[f64; D], b: &[f64; D]) -> [f64; 3] {
+pub(super) fn cross<const D: usize>(a: &[f64; D], b: &[f64; D]) -> [f64; 3] {
     if D == 2 {
         [0.0, 0.0, a[0] * b[1] - a[1] * b[0]]
     } else if D == 3 {
@@ -111,8 +110,8 @@ fn cross<const D: usize>(a: &[f64; D], b: &[f64; D]) -> [f64; 3] {
 }
 
 #[inline(always)]
-fn omega_of(r: &Rotation, i: usize) -> [f64; 3] {
-    let get = |c: usize| r.omega[c].get(i).copied().unwrap_or(0.0);
+pub(super) fn omega_of(omega: &[Vec<f64>; 3], i: usize) -> [f64; 3] {
+    let get = |c: usize| omega[c].get(i).copied().unwrap_or(0.0);
     [get(0), get(1), get(2)]
 }
 
@@ -120,7 +119,7 @@ fn omega_of(r: &Rotation, i: usize) -> [f64; 3] {
 /// tangential energy now, elastic tangential energy at the last step).
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn tangential<const D: usize, L: LawKernel>(
+pub(super) fn tangential<const D: usize, L: LawKernel>(
     law: &L,
     hist_ft: &mut [f64; D],
     hist_a: &mut f64,
@@ -186,7 +185,7 @@ fn tangential<const D: usize, L: LawKernel>(
 /// Energy one contact dissipated over the step [J]: D = −(Δt/2)(G_old + G_new)·v_rel − ΔU_t
 /// (module docs), with v_rel the mid-step relative velocity at the contact point.
 #[inline(always)]
-fn step_dissipation<const D: usize>(
+pub(super) fn step_dissipation<const D: usize>(
     g_old: &[f64; D],
     g_new: &[f64; D],
     v_rel: &[f64; D],
@@ -200,7 +199,7 @@ fn step_dissipation<const D: usize>(
 
 /// Elastic energy of a stored tangential force [J] (released when the contact opens).
 #[inline(always)]
-fn stored_energy<const D: usize, L: LawKernel>(
+pub(super) fn stored_energy<const D: usize, L: LawKernel>(
     law: &L,
     ft: &[f64; D],
     a: f64,
@@ -221,169 +220,13 @@ fn stored_energy<const D: usize, L: LawKernel>(
 
 /// Rolling torque on body 1 (body 2 gets the opposite).
 #[inline(always)]
-fn rolling_torque(r: &Rolling, w_rel: [f64; 3], r_star: f64, fn_total: f64) -> [f64; 3] {
+pub(super) fn rolling_torque(r: &Rolling, w_rel: [f64; 3], r_star: f64, fn_total: f64) -> [f64; 3] {
     let mag = (w_rel[0] * w_rel[0] + w_rel[1] * w_rel[1] + w_rel[2] * w_rel[2]).sqrt();
     if mag == 0.0 {
         return [0.0; 3];
     }
     let t = r.coefficient * r_star * fn_total / mag.max(r.omega0);
     [-t * w_rel[0], -t * w_rel[1], -t * w_rel[2]]
-}
-
-/// Pair forces with friction and rotation; the caller zeroed forces and torques.
-#[allow(clippy::too_many_arguments)]
-pub fn pair_forces_frictional<const D: usize, L: LawKernel, const DAMP: bool, const RECORD: bool>(
-    p: &mut Particles<D>,
-    list: &PairList,
-    hist: &mut History<D>,
-    l: [f64; D],
-    il: [f64; D],
-    law: &L,
-    fr: &Friction,
-    rec: &mut ContactRecord,
-    tot: &mut ForceTotals,
-) {
-    let n = p.len();
-    hist.fit(list.len());
-    if RECORD {
-        rec.pair_overlap.resize(list.len(), 0.0);
-        rec.pair_force.resize(list.len(), 0.0);
-        rec.pair_tangential.resize(list.len(), [0.0; 3]);
-    }
-    let Particles {
-        pos,
-        vel,
-        force,
-        radius,
-        rot,
-        ..
-    } = p;
-    let rot = rot.as_mut().expect("rotation is enabled with friction");
-    let mut energy = 0.0;
-    let mut dpow = 0.0;
-    let mut step_j = 0.0;
-    let mut max_ov: f64 = 0.0;
-    for i in 0..n {
-        let (a0, b0) = (list.start[i] as usize, list.start[i + 1] as usize);
-        for q in a0..b0 {
-            let j = list.j[q] as usize;
-            let mut d = [0.0; D];
-            let mut r2 = 0.0;
-            for c in 0..D {
-                let dc = min_image(pos[c][i] - pos[c][j], l[c], il[c]);
-                d[c] = dc;
-                r2 += dc * dc;
-            }
-            let rs = list.radius_sum(q, i, j, radius);
-            if r2 >= rs * rs {
-                if hist.a[q] > 0.0 {
-                    // opened during the step: the spring's energy is released, and G did
-                    // the first half of the trapezoid's work
-                    let kind = if L::MIXED { list.kind[q] } else { L::KIND };
-                    let kt = list.kt.get(q).copied().unwrap_or(0.0);
-                    let u_old = stored_energy(law, &hist.ft[q], hist.a[q], kind, kt);
-                    let r = r2.sqrt();
-                    let nn: [f64; D] = std::array::from_fn(|c| d[c] / r);
-                    let (wi, wj) = (omega_of(rot, i), omega_of(rot, j));
-                    let w_sum: [f64; 3] = std::array::from_fn(|k| radius[i] * wi[k] + radius[j] * wj[k]);
-                    let wxn = omega_cross(w_sum, &nn);
-                    let v_rel: [f64; D] = std::array::from_fn(|c| vel[c][i] - vel[c][j] - wxn[c]);
-                    step_j += step_dissipation(&hist.g[q], &[0.0; D], &v_rel, 0.0, u_old, fr.dt);
-                }
-                hist.ft[q] = [0.0; D];
-                hist.a[q] = 0.0;
-                hist.g[q] = [0.0; D];
-                if RECORD {
-                    rec.pair_overlap[q] = rs - r2.sqrt();
-                    rec.pair_force[q] = 0.0;
-                    rec.pair_tangential[q] = [0.0; 3];
-                }
-                continue;
-            }
-            let r = r2.sqrt();
-            let delta = rs - r;
-            let nn: [f64; D] = std::array::from_fn(|c| d[c] / r);
-            let kind = if L::MIXED { list.kind[q] } else { 0 };
-            let kind_t = if L::MIXED { kind } else { L::KIND };
-            let (fel, u) = law.elastic_in(kind, list.stiffness(q, i, j, radius), delta, &list.line, q);
-            let (ri, rj) = (radius[i] - 0.5 * delta, radius[j] - 0.5 * delta);
-            let (wi, wj) = (omega_of(rot, i), omega_of(rot, j));
-            let w_sum = [
-                ri * wi[0] + rj * wj[0],
-                ri * wi[1] + rj * wj[1],
-                ri * wi[2] + rj * wj[2],
-            ];
-            let wxn = omega_cross(w_sum, &nn);
-            let v_rel: [f64; D] = std::array::from_fn(|c| vel[c][i] - vel[c][j] - wxn[c]);
-            // the velocity the spring and dashpot see (LAMMPS: the full radii)
-            let v_spring = match fr.arm {
-                VelocityArm::ContactPoint => v_rel,
-                VelocityArm::Radius => {
-                    let (ai, aj) = (radius[i], radius[j]);
-                    let w = [0, 1, 2].map(|c| ai * wi[c] + aj * wj[c]);
-                    let wxn = omega_cross(w, &nn);
-                    std::array::from_fn(|c| vel[c][i] - vel[c][j] - wxn[c])
-                }
-            };
-            let mut fnt = fel;
-            let damp = if DAMP { list.damp[q] } else { 0.0 };
-            if DAMP {
-                let ddot = -(0..D).map(|c| v_rel[c] * nn[c]).sum::<f64>();
-                fnt = (fel + damp * law.damping_scale(kind, delta) * ddot).max(0.0);
-            }
-            let damp_t = damp * law.damping_scale(kind, delta);
-            let g_old = hist.g[q];
-            let (ftan, ut, ut_old) = tangential(
-                law,
-                &mut hist.ft[q],
-                &mut hist.a[q],
-                &nn,
-                &v_spring,
-                kind_t,
-                list.kt.get(q).copied().unwrap_or(0.0),
-                delta,
-                fnt,
-                damp_t,
-                fr,
-            );
-            let g_new: [f64; D] = std::array::from_fn(|c| ftan[c] + (fnt - fel) * nn[c]);
-            step_j += step_dissipation(&g_old, &g_new, &v_rel, ut, ut_old, fr.dt);
-            hist.g[q] = g_new;
-            energy += u + ut;
-            max_ov = max_ov.max(delta);
-            if RECORD {
-                rec.pair_overlap[q] = delta;
-                rec.pair_force[q] = fnt;
-                rec.pair_tangential[q] = std::array::from_fn(|c| if c < D { ftan[c] } else { 0.0 });
-            }
-            for c in 0..D {
-                let fc = fnt * nn[c] + ftan[c];
-                force[c][i] += fc;
-                force[c][j] -= fc;
-            }
-            let tq = cross(&nn, &ftan);
-            let mut ti = [-ri * tq[0], -ri * tq[1], -ri * tq[2]];
-            let mut tj = [-rj * tq[0], -rj * tq[1], -rj * tq[2]];
-            if let Some(roll) = &fr.rolling {
-                let r_star = radius[i] * radius[j] / (radius[i] + radius[j]);
-                let w_rel = [wi[0] - wj[0], wi[1] - wj[1], wi[2] - wj[2]];
-                let tr = rolling_torque(roll, w_rel, r_star, fnt);
-                for c in 0..3 {
-                    ti[c] += tr[c];
-                    tj[c] -= tr[c];
-                    dpow -= tr[c] * w_rel[c];
-                }
-            }
-            for &c in Rotation::components(D) {
-                rot.torque[c][i] += ti[c];
-                rot.torque[c][j] += tj[c];
-            }
-        }
-    }
-    tot.elastic_energy_j += energy;
-    tot.damping_power_w += dpow;
-    tot.dissipated_step_j += step_j;
-    tot.max_overlap_m = tot.max_overlap_m.max(max_ov);
 }
 
 /// Wall forces with friction; sets each wall's `force`.
@@ -439,7 +282,7 @@ pub fn wall_forces_frictional<const D: usize, L: LawKernel, const DAMP: bool, co
                 if h.a[q] > 0.0 {
                     let kt = list.kt.get(q).copied().unwrap_or(0.0);
                     let u_old = stored_energy(law, &h.ft[q], h.a[q], list.kind[q], kt);
-                    let wi = omega_of(rot, i);
+                    let wi = omega_of(&rot.omega, i);
                     let wxn = omega_cross(std::array::from_fn(|k| radius[i] * wi[k]), &nn);
                     let v_rel: [f64; D] = std::array::from_fn(|c| vel[c][i] - vw[c] - wxn[c]);
                     tot.dissipated_step_j += step_dissipation(&h.g[q], &[0.0; D], &v_rel, 0.0, u_old, fr.dt);
@@ -457,7 +300,7 @@ pub fn wall_forces_frictional<const D: usize, L: LawKernel, const DAMP: bool, co
             let kind = list.kind[q];
             let (fel, u) = law.elastic_in(kind, list.k[q], delta, &list.line, q);
             let ri = radius[i] - 0.5 * delta;
-            let wi = omega_of(rot, i);
+            let wi = omega_of(&rot.omega, i);
             let wxn = omega_cross([ri * wi[0], ri * wi[1], ri * wi[2]], &nn);
             let v_rel: [f64; D] = std::array::from_fn(|c| vel[c][i] - vw[c] - wxn[c]);
             let v_spring = match fr.arm {

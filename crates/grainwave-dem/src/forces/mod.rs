@@ -5,6 +5,8 @@
 mod chain;
 pub mod dense;
 pub mod frictional;
+pub mod frictional_buffer;
+pub mod frictional_pairs;
 pub mod simd;
 
 pub use chain::{chain_forces, chain_forces_1d};

@@ -364,6 +364,7 @@ impl<const D: usize> SystemBuilder<D> {
             step_count: 0,
             numerical_damping: nd,
             history: laws.tangential().is_active().then(History::default),
+            friction_ws: Default::default(),
             wall_history: if laws.tangential().is_active() {
                 vec![History::default(); nwalls]
             } else {

@@ -4,6 +4,7 @@
 use super::System;
 use crate::contact::{LawKernel, PairLaw, hertz::HertzKernel, linear::LinearKernel, mixed::MixedKernel};
 use crate::forces::frictional::{self, Friction};
+use crate::forces::frictional_pairs;
 use crate::forces::{self, ContactRecord, ForceTotals, simd::SimdLaw};
 
 impl<const D: usize> System<D> {
@@ -184,6 +185,7 @@ impl<const D: usize> System<D> {
     }
 
     fn frictional_for<L: LawKernel, const DAMP: bool, const REC: bool>(&mut self, law: &L) {
+        let team = self.team();
         let p = &mut self.particles;
         let mut tot = ForceTotals::default();
         let (l, il) = (
@@ -207,10 +209,13 @@ impl<const D: usize> System<D> {
         let lists = &self.neighbors;
         let mut no_history = frictional::History::default();
         let hist = self.history.as_mut().unwrap_or(&mut no_history);
-        frictional::pair_forces_frictional::<D, L, DAMP, REC>(
+        frictional_pairs::pair_forces_frictional::<D, L, DAMP, REC>(
+            &team,
             p,
             &lists.pairs,
+            lists.builds,
             hist,
+            &mut self.friction_ws,
             l,
             il,
             law,

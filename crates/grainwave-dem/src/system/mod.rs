@@ -96,6 +96,8 @@ pub struct System<const D: usize> {
     record: Option<ContactRecord>,
     history: Option<History<D>>,
     wall_history: Vec<History<D>>,
+    /// scratch of the threaded frictional pair loop
+    friction_ws: crate::forces::frictional_buffer::FrictionWorkspace<D>,
     /// frictionless damped contacts: each pair's dashpot force of the last step (`g` only)
     dashpot: History<D>,
     /// the same per wall candidate
@@ -326,6 +328,7 @@ impl<const D: usize> System<D> {
             + self.neighbors.bytes()
             + self.history.as_ref().map_or(0, hist)
             + self.wall_history.iter().map(hist).sum::<usize>()
+            + self.friction_ws.bytes()
             + self.dashpot.g.capacity() * 8 * D
             + self
                 .wall_dashpot
