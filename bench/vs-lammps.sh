@@ -13,7 +13,11 @@
 # FRICTION (optional: a friction coefficient μ > 0; both codes then run the frictional
 # elastic deck, grainwave with `--friction μ --velocity-arm radius` and LAMMPS with
 # bench/in.friction (`tangential mindlin_rescale/force NULL 0.0 μ`); the kinetic energies are
-# translational, LAMMPS's `ke`, and each run line also shows the rotational energy).
+# translational, LAMMPS's `ke`, and each run line also shows the rotational energy),
+# RESTITUTION and TANGENTIAL_DAMPING (optional, with FRICTION: e in (0, 1) and the tangential
+# dashpot ratio x ≥ 0; grainwave adds `--restitution e --damping-rule lammps_tsuji
+# --tangential-damping x`, LAMMPS `-var dmodel tsuji -var ecoef e -var xgt x`, i.e.
+# `damping tsuji limit_damping`: the damped frictional deck, the same physics in both).
 #
 # Prints one line per run, then a table: code, threads, median particle-steps/s (min–max),
 # ratio to LAMMPS at the same thread count, grainwave's scaling over its own single-thread
@@ -40,6 +44,18 @@ if [ -n "$FRICTION" ]; then
         die "FRICTION must be a number > 0, got '$FRICTION'"
     GW_CONTACT=(--friction "$FRICTION" --velocity-arm radius)
     LMP_DECK=(-in "$ROOT/bench/in.friction" -var mu "$FRICTION")
+    RESTITUTION=${RESTITUTION:-}
+    TANGENTIAL_DAMPING=${TANGENTIAL_DAMPING:-0}
+    if [ -n "$RESTITUTION" ]; then
+        awk -v e="$RESTITUTION" 'BEGIN {exit !(e ~ /^[0-9]*\.?[0-9]+([eE][-+]?[0-9]+)?$/ && e + 0 > 0 && e + 0 < 1)}' ||
+            die "RESTITUTION must be a number in (0, 1), got '$RESTITUTION'"
+        awk -v x="$TANGENTIAL_DAMPING" 'BEGIN {exit !(x ~ /^[0-9]*\.?[0-9]+([eE][-+]?[0-9]+)?$/)}' ||
+            die "TANGENTIAL_DAMPING must be a number >= 0, got '$TANGENTIAL_DAMPING'"
+        GW_CONTACT+=(--restitution "$RESTITUTION" --damping-rule lammps_tsuji --tangential-damping "$TANGENTIAL_DAMPING")
+        LMP_DECK+=(-var dmodel tsuji -var ecoef "$RESTITUTION" -var xgt "$TANGENTIAL_DAMPING")
+    fi
+elif [ -n "${RESTITUTION:-}" ]; then
+    die "RESTITUTION needs FRICTION (the damped deck is the frictional one)"
 fi
 case $STEPS in '' | *[!0-9]* | 0) die "STEPS must be a positive integer, got '$STEPS'" ;; esac
 case $REPS in '' | *[!0-9]* | 0) die "REPS must be a positive integer, got '$REPS'" ;; esac
@@ -129,7 +145,7 @@ run_lammps() { # ranks rep
 }
 
 echo "vs-lammps: $STEPS steps, $REPS repetitions, threads ${THREADS[*]}, $(nproc) cores, $(date -u +%FT%TZ)" >&2
-[ -z "$FRICTION" ] || echo "  frictional elastic deck: μ = $FRICTION (grainwave ${GW_CONTACT[*]}; LAMMPS bench/in.friction)" >&2
+[ -z "$FRICTION" ] || echo "  frictional deck: μ = $FRICTION, restitution ${RESTITUTION:-1} (grainwave ${GW_CONTACT[*]}; LAMMPS bench/in.friction)" >&2
 echo "  grainwave $("$GW" --version 2>/dev/null | head -1), commit $(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo '?')" >&2
 echo "  $(lmp -h 2>/dev/null | grep -m1 'Large-scale' | sed 's/^ *//')" >&2
 for rep in $(seq 1 "$REPS"); do

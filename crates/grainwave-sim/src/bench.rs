@@ -138,6 +138,9 @@ pub struct PackingOptions {
     /// lever arm of the rotational relative velocity (`contact_point`, grainwave's default,
     /// or `radius`, LAMMPS's `pair granular`)
     pub velocity_arm: grainwave_dem::contact::tangential::VelocityArm,
+    /// how the restitution becomes the dashpot coefficient (`calibrated`, grainwave's, or
+    /// `lammps_tsuji`, LAMMPS's `damping tsuji` α(e))
+    pub damping_rule: grainwave_dem::contact::damping::DampingRule,
 }
 
 impl PackingOptions {
@@ -176,6 +179,12 @@ impl PackingOptions {
                 self.rolling_friction
             ));
         }
+        if self.damping_rule != Default::default() && self.restitution == 1.0 {
+            return Err(format!(
+                "--damping-rule {} sets the dashpot of a damped contact: give --restitution < 1 too",
+                self.damping_rule.name()
+            ));
+        }
         if self.friction == 0.0 && (self.tangential_damping_ratio != 0.0 || self.rolling_friction != 0.0) {
             return Err(
                 "--tangential-damping and --rolling act through the tangential law: give --friction > 0 too"
@@ -201,6 +210,7 @@ impl Default for PackingOptions {
             tangential_damping_ratio: 0.0,
             rolling_friction: 0.0,
             velocity_arm: Default::default(),
+            damping_rule: Default::default(),
         }
     }
 }
@@ -238,6 +248,8 @@ pub struct PackingBench {
     pub rolling_friction: f64,
     /// lever arm of the rotational relative velocity (`contact_point` or `radius`)
     pub velocity_arm: String,
+    /// how the restitution became the dashpot coefficient (`calibrated` or `lammps_tsuji`)
+    pub damping_rule: String,
     /// reading the file [s]
     pub load_seconds: f64,
     /// building the system (ordering, neighbour list, first forces) [s]
@@ -349,7 +361,8 @@ pub fn packing(path: &std::path::Path, opt: &PackingOptions) -> Result<PackingBe
         .skin(opt.skin_m)
         .contact(NormalModel::Hertz, opt.restitution)
         .integrator(Integrator::VelocityVerlet)
-        .velocity_arm(opt.velocity_arm);
+        .velocity_arm(opt.velocity_arm)
+        .damping_rule(opt.damping_rule);
     if opt.friction > 0.0 {
         b.tangential(
             TangentialModel::Mindlin {
@@ -393,6 +406,7 @@ pub fn packing(path: &std::path::Path, opt: &PackingOptions) -> Result<PackingBe
         tangential_damping_ratio: opt.tangential_damping_ratio,
         rolling_friction: opt.rolling_friction,
         velocity_arm: opt.velocity_arm.name().to_string(),
+        damping_rule: opt.damping_rule.name().to_string(),
         load_seconds,
         build_seconds,
         wall_seconds: wall,

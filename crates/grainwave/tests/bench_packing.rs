@@ -207,6 +207,8 @@ fn frictional_and_damped_packings_balance_energy() {
         (&["--restitution", "1.5"][..], "--restitution"),
         (&["--friction", "-1"][..], "--friction"),
         (&["--velocity-arm", "centre"][..], "contact_point"),
+        (&["--damping-rule", "lammps"][..], "lammps_tsuji"),
+        (&["--damping-rule", "lammps_tsuji"][..], "--restitution"),
     ] {
         let mut a = vec!["bench", "packing", f, "--steps", "10"];
         a.extend_from_slice(args);
@@ -368,4 +370,59 @@ fn shared_frictional_packing_matches_lammps() {
         "rotational {rot:e} J, {r:e} from LAMMPS's"
     );
     assert!(num(&d, "relative_energy_error") < 1e-6, "{d}");
+}
+
+/// The damped frictional deck (μ = 0.5, e = 0.8, tangential dashpot 0.5 of the normal one)
+/// against LAMMPS 2021 `bench/in.friction -var dmodel tsuji -var ecoef 0.8 -var xgt 0.5`
+/// (`damping tsuji limit_damping`), 200 steps: with `--damping-rule lammps_tsuji
+/// --velocity-arm radius` both energies agree to 1e-6 (measured 1.6e-9 and 4e-9); the
+/// calibrated rule (grainwave's default) damps more, by several per cent.
+#[test]
+fn shared_damped_frictional_packing_matches_lammps() {
+    let f = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/bench/packing/packing.csv");
+    assert!(f.exists(), "{} not found", f.display());
+    const LAMMPS_KE_J: f64 = 0.00272973074994157;
+    const LAMMPS_EROT_J: f64 = 4.296925871273e-05;
+    let bench = |rule: &str| {
+        json(&run(&[
+            "bench",
+            "packing",
+            f.to_str().unwrap(),
+            "--steps",
+            "200",
+            "--friction",
+            "0.5",
+            "--restitution",
+            "0.8",
+            "--tangential-damping",
+            "0.5",
+            "--velocity-arm",
+            "radius",
+            "--damping-rule",
+            rule,
+            "--json",
+        ]))
+    };
+    let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+    let v = bench("lammps_tsuji");
+    assert_eq!(v["damping_rule"], "lammps_tsuji");
+    let (ke, rot) = (num(&v, "kinetic_energy_j"), num(&v, "rotational_energy_j"));
+    assert!(
+        rel(ke, LAMMPS_KE_J) < 1e-6,
+        "translational {ke:e} J vs LAMMPS {LAMMPS_KE_J:e} J"
+    );
+    assert!(
+        rel(rot, LAMMPS_EROT_J) < 1e-6,
+        "rotational {rot:e} J vs LAMMPS {LAMMPS_EROT_J:e} J"
+    );
+    assert!(num(&v, "relative_energy_error") < 1e-6, "{v}");
+    assert!(num(&v, "dissipated_energy_j") > 0.0, "{v}");
+
+    let c = bench("calibrated");
+    let ke_c = num(&c, "kinetic_energy_j");
+    assert!(
+        ke_c < LAMMPS_KE_J * 0.95,
+        "calibrated {ke_c:e} J vs LAMMPS {LAMMPS_KE_J:e} J"
+    );
+    assert!(num(&c, "relative_energy_error") < 1e-6, "{c}");
 }

@@ -112,6 +112,16 @@ fn packing_input_errors_name_the_key() {
         (&["--set", "species.0.material=steel"], "steel"),
         (&["--set", "contact.friction=-0.2"], "contact.friction"),
         (&["--set", "contact.velocity_arm=centre"], "contact_point"),
+        (&["--set", "contact.damping_rule=lammps"], "lammps_tsuji"),
+        (
+            &[
+                "--set",
+                "contact.damping_rule=lammps_tsuji",
+                "--set",
+                "contact.restitution=1",
+            ],
+            "contact.damping_rule",
+        ),
         (&["--set", "simulation.dimension=3"], "dimension = 2"),
         (&["--set", "box.size=[0.01,0.01]"], "outside the box"),
         (&["--set", "striker.velocity=1"], "[striker]"),
@@ -228,4 +238,58 @@ fn the_velocity_arm_reaches_the_engine() {
         (a - b).abs() < 1e-6 * a.abs(),
         "{a} vs {b}: the arms differ by δ/2 only"
     );
+}
+
+/// `contact.damping_rule` reaches the engine: LAMMPS's α(e) damps less than the calibrated
+/// one (it rebounds faster than e), so the damped drop keeps more energy; the resolved
+/// scenario names the rule. A chain refuses it by name.
+#[test]
+fn the_damping_rule_reaches_the_engine() {
+    let tmp = tempfile::tempdir().unwrap();
+    let final_j = |rule: &str| {
+        let out = tmp.path().join(rule);
+        let ex = example("drop_on_disks.toml");
+        let set = format!("contact.damping_rule={rule}");
+        let o = run(&[
+            "run",
+            ex.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "-q",
+            "--set",
+            &set,
+        ]);
+        assert!(o.status.success(), "{}", text(&o));
+        let resolved = std::fs::read_to_string(out.join("scenario.resolved.toml")).unwrap();
+        assert!(
+            resolved.contains(&format!("damping_rule = \"{rule}\"")),
+            "{resolved}"
+        );
+        let s: Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+        (
+            s["energy"]["final_j"].as_f64().unwrap(),
+            s["energy"]["dissipated_j"].as_f64().unwrap(),
+        )
+    };
+    let ((ea, da), (eb, db)) = (final_j("calibrated"), final_j("lammps_tsuji"));
+    assert!(da > 0.0 && db > 0.0, "{da} {db}");
+    assert!(db < da, "LAMMPS's α(0.9) dissipates less: {db} vs {da} J");
+    assert_ne!(ea, eb);
+
+    let chain = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/thesis/hertz_chain.toml");
+    let out = tmp.path().join("chain");
+    let o = run(&[
+        "run",
+        chain.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "contact.restitution=0.9",
+        "--set",
+        "contact.damping_rule=lammps_tsuji",
+    ]);
+    assert!(!o.status.success());
+    assert!(text(&o).contains("contact.damping_rule"), "{}", text(&o));
+    assert!(!out.exists());
 }

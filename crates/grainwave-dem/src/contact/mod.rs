@@ -177,6 +177,7 @@ pub struct ContactLaws {
     tangential: tangential::TangentialModel,
     rolling: Option<tangential::Rolling>,
     velocity_arm: tangential::VelocityArm,
+    damping_rule: damping::DampingRule,
 }
 
 impl ContactLaws {
@@ -276,6 +277,7 @@ impl ContactLaws {
             tangential: tangential::TangentialModel::None,
             rolling: None,
             velocity_arm: tangential::VelocityArm::ContactPoint,
+            damping_rule: damping::DampingRule::Calibrated,
         };
         laws.uniform = laws.find_uniform_kind();
         Ok(laws)
@@ -294,6 +296,18 @@ impl ContactLaws {
         self.tangential = t;
         self.rolling = rolling;
         Ok(self)
+    }
+
+    /// Sets how the restitution becomes the dashpot coefficient (default: calibrated).
+    pub fn with_damping_rule(mut self, rule: damping::DampingRule) -> Result<Self, crate::DemError> {
+        self.damping = damping::DampingCoefficients::for_rule(&self.model, self.restitution, rule)?;
+        self.damping_rule = rule;
+        Ok(self)
+    }
+
+    /// How the restitution became the dashpot's coefficient.
+    pub fn damping_rule(&self) -> damping::DampingRule {
+        self.damping_rule
     }
 
     /// Sets the lever arm of the rotational relative velocity (default: the contact point).

@@ -73,6 +73,9 @@ pub struct Friction {
     pub rolling: Option<Rolling>,
     /// the lever arm of the rotational relative velocity the spring and dashpot see
     pub arm: VelocityArm,
+    /// on sliding, the spring takes the cap plus the dashpot's force γ_t v_t (LAMMPS's `pair
+    /// granular`, with [`crate::contact::damping::DampingRule::LammpsTsuji`]) instead of the cap
+    pub spring_keeps_dashpot: bool,
     /// time step [s] of the spring increment −k_t v_t dt (0 for the force evaluation of a
     /// build or refresh, which reads the springs without advancing them)
     pub dt: f64,
@@ -169,8 +172,13 @@ pub(super) fn tangential<const D: usize, L: LawKernel>(
         let s = if mag2 > 0.0 { cap / mag2.sqrt() } else { 0.0 };
         total.iter_mut().for_each(|x| *x *= s);
         // sliding: the spring holds the capped force itself (|F_s| ≤ μF_n, so its stored
-        // energy stays bounded as the contact forms or fades)
-        spring = total;
+        // energy stays bounded as the contact forms or fades), or, with LAMMPS's rule, the
+        // capped force plus the dashpot's share (spring + dashpot = the cap; Luding 2008)
+        spring = if fr.spring_keeps_dashpot {
+            std::array::from_fn(|c| total[c] + gamma * vt[c])
+        } else {
+            total
+        };
     }
     *hist_ft = spring;
     *hist_a = a;

@@ -1,5 +1,6 @@
 //! Assembling and checking a [`System`].
 use super::{EnergyLedger, System};
+use crate::contact::damping::DampingRule;
 use crate::contact::tangential::{Rolling, TangentialModel, VelocityArm};
 use crate::contact::{ContactLaws, NormalModel};
 use crate::forces::frictional::History;
@@ -23,6 +24,7 @@ pub struct SystemBuilder<const D: usize> {
     tangential: TangentialModel,
     rolling: Option<Rolling>,
     velocity_arm: VelocityArm,
+    damping_rule: DampingRule,
     numerical_damping: f64,
     skin: Option<f64>,
     record_contacts: bool,
@@ -54,6 +56,7 @@ impl<const D: usize> SystemBuilder<D> {
             tangential: TangentialModel::None,
             rolling: None,
             velocity_arm: VelocityArm::ContactPoint,
+            damping_rule: DampingRule::Calibrated,
             numerical_damping: 0.0,
             skin: None,
             record_contacts: false,
@@ -162,6 +165,13 @@ impl<const D: usize> SystemBuilder<D> {
     /// (default [`VelocityArm::ContactPoint`]; [`VelocityArm::Radius`] matches LAMMPS).
     pub fn velocity_arm(&mut self, arm: VelocityArm) -> &mut Self {
         self.velocity_arm = arm;
+        self
+    }
+
+    /// Sets how the restitution becomes the dashpot coefficient (default
+    /// [`DampingRule::Calibrated`]; [`DampingRule::LammpsTsuji`] matches LAMMPS's `damping tsuji`).
+    pub fn damping_rule(&mut self, rule: DampingRule) -> &mut Self {
+        self.damping_rule = rule;
         self
     }
 
@@ -330,7 +340,8 @@ impl<const D: usize> SystemBuilder<D> {
         let wall_materials: Vec<Option<Material>> = self.walls.iter().map(|w| w.material).collect();
         let laws = ContactLaws::new(self.model, self.restitution, &self.species, &wall_materials)?
             .with_tangential(self.tangential, self.rolling)?
-            .with_velocity_arm(self.velocity_arm);
+            .with_velocity_arm(self.velocity_arm)
+            .with_damping_rule(self.damping_rule)?;
         let mut particles = self.particles;
         let skin = self.skin.unwrap_or(0.2 * particles.min_radius());
         if !(skin.is_finite() && skin > 0.0) {

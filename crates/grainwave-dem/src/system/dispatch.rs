@@ -203,6 +203,8 @@ impl<const D: usize> System<D> {
             },
             rolling: self.laws.rolling(),
             arm: self.laws.velocity_arm(),
+            spring_keeps_dashpot: self.laws.damping_rule()
+                == crate::contact::damping::DampingRule::LammpsTsuji,
             // outside a step the springs are not advanced (compute_setup_forces)
             dt: if self.setup_forces { 0.0 } else { self.dt },
         };

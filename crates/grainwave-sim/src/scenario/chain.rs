@@ -91,6 +91,15 @@ pub fn to_chain_spec(l: &Loaded) -> Result<ChainSpec, ScenarioError> {
     let gaps = bead_gaps(l, c, n)?;
     // contact
     let model = super::contact::normal_model(l)?;
+    if s.contact.damping_rule != Default::default() {
+        return Err(l.error_at(
+            "contact.damping_rule",
+            format!(
+                "\"{}\": chains use the calibrated dashpot only (the rebound has contact.restitution); the LAMMPS rule is for 2-D and 3-D packings",
+                s.contact.damping_rule.name()
+            ),
+        ));
+    }
     let excitation = excitation(l)?;
     let (left_wall, right_wall, wall_material) = end_walls(l, c, &gaps, &excitation)?;
     let spec = ChainSpec {

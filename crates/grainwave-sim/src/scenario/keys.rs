@@ -345,6 +345,12 @@ pub const KEYS: &[KeyDoc] = &[
         "Lever arm of the rotational part of the relative velocity at a contact: \"contact_point\" (R − δ/2, the torque's arm; the contact force's power is exactly the kinetic energy it changes) or \"radius\" (R, as LAMMPS's pair granular, whose torque uses R − δ/2: use it to match a LAMMPS deck). Acts only with friction."
     ),
     k!(
+        "contact.damping_rule",
+        "—",
+        "\"calibrated\"",
+        "How `contact.restitution` e becomes the dashpot coefficient: \"calibrated\" (per law, so that a binary collision with the clamped law rebounds with e exactly) or \"lammps_tsuji\" (LAMMPS's `damping tsuji` prefactor α(e) = 1.2728 − 4.2783e + … + 4.8218e⁶ for every law, and LAMMPS's sliding rule: a sliding spring keeps the tangential dashpot's share; with `limit_damping` in the LAMMPS deck the two codes agree to 1e-9; e = 0.8 then rebounds with 0.858). 2-D and 3-D packings; needs `contact.restitution` < 1."
+    ),
+    k!(
         "species.name",
         "—",
         "required",

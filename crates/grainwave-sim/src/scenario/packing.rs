@@ -119,7 +119,17 @@ pub fn to_packing<const D: usize>(l: &Loaded, base_dir: &Path) -> Result<Packing
     let (model, e, tangential, rolling) = contact_laws(l)?;
     b.contact(model, e)
         .tangential(tangential, rolling)
-        .velocity_arm(l.scenario.contact.velocity_arm);
+        .velocity_arm(l.scenario.contact.velocity_arm)
+        .damping_rule(s.contact.damping_rule);
+    if s.contact.damping_rule != Default::default() && e == 1.0 {
+        return Err(l.error_at(
+            "contact.damping_rule",
+            format!(
+                "\"{}\" sets the dashpot of damped contacts, but contact.restitution = 1 (elastic): give a restitution < 1 or remove the key",
+                s.contact.damping_rule.name()
+            ),
+        ));
+    }
     let nd = s.simulation.numerical_damping;
     if !(nd.is_finite() && (0.0..1.0).contains(&nd)) {
         return Err(l.error_at(

@@ -374,6 +374,10 @@ pub struct ContactSection {
     /// (R, as LAMMPS's pair granular)
     #[serde(default)]
     pub velocity_arm: grainwave_dem::contact::tangential::VelocityArm,
+    /// how the restitution becomes the dashpot coefficient: "calibrated" (the rebound has e)
+    /// or "lammps_tsuji" (LAMMPS's `damping tsuji` α(e), and its sliding rule)
+    #[serde(default)]
+    pub damping_rule: grainwave_dem::contact::damping::DampingRule,
 }
 
 fn no_tangential() -> TangentialName {
@@ -393,6 +397,7 @@ impl Default for ContactSection {
             rolling: 0.0,
             rolling_omega0: 1.0,
             velocity_arm: Default::default(),
+            damping_rule: Default::default(),
         }
     }
 }

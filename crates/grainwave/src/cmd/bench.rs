@@ -85,6 +85,10 @@ pub struct PackingArgs {
     /// arm) or radius (R, as LAMMPS's pair granular, to match its decks)
     #[arg(long, default_value = "contact_point", value_parser = velocity_arm)]
     pub velocity_arm: grainwave_dem::contact::tangential::VelocityArm,
+    /// how --restitution becomes the dashpot coefficient: calibrated (the rebound has
+    /// restitution e) or lammps_tsuji (LAMMPS's damping tsuji α(e), to match its decks)
+    #[arg(long, default_value = "calibrated", value_parser = damping_rule)]
+    pub damping_rule: grainwave_dem::contact::damping::DampingRule,
     /// print JSON
     #[arg(long)]
     pub json: bool,
@@ -177,6 +181,7 @@ fn packing(a: PackingArgs) -> miette::Result<()> {
         tangential_damping_ratio: a.tangential_damping,
         rolling_friction: a.rolling,
         velocity_arm: a.velocity_arm,
+        damping_rule: a.damping_rule,
     };
     opt.validate().map_err(|m| miette::miette!("{m}"))?;
     let pool = rayon::ThreadPoolBuilder::new()
@@ -216,8 +221,13 @@ fn packing(a: PackingArgs) -> miette::Result<()> {
     );
     if opt.is_frictional_or_damped() {
         println!(
-            "  contact               Hertz, Mindlin μ = {}, restitution {}, tangential damping {}, rolling {}, velocity arm {}",
-            r.friction, r.restitution, r.tangential_damping_ratio, r.rolling_friction, r.velocity_arm
+            "  contact               Hertz, Mindlin μ = {}, restitution {} ({}), tangential damping {}, rolling {}, velocity arm {}",
+            r.friction,
+            r.restitution,
+            r.damping_rule,
+            r.tangential_damping_ratio,
+            r.rolling_friction,
+            r.velocity_arm
         );
     } else {
         println!("  contact               Hertz, frictionless, elastic");
@@ -250,6 +260,10 @@ fn packing(a: PackingArgs) -> miette::Result<()> {
         ),
     }
     Ok(())
+}
+
+fn damping_rule(s: &str) -> Result<grainwave_dem::contact::damping::DampingRule, String> {
+    grainwave_dem::contact::damping::DampingRule::parse(s).map_err(|e| e.to_string())
 }
 
 fn velocity_arm(s: &str) -> Result<grainwave_dem::contact::tangential::VelocityArm, String> {
