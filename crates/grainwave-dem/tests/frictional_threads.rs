@@ -176,8 +176,16 @@ fn same_on_any_team<const D: usize>(make: fn() -> SystemBuilder<D>, steps: usize
     assert!(s.neighbors().builds > 2, "{} builds", s.neighbors().builds);
     for threads in [2, 3] {
         let (many, mem, _) = run(make, threads, steps);
-        // the threaded loop ran (its per-pair buffer is held)
+        // the threaded loop ran (its per-pair buffer is held), and only the pairs near a
+        // chunk boundary go through it (a work-count guard: 76 B per pair if all did)
+        let pairs = h.a.len();
+        let per_pair = (mem - mem1) as f64 / pairs as f64;
+        println!("{threads} threads: {per_pair:.1} extra bytes per pair ({pairs} pairs)");
         assert!(mem > mem1, "{threads} threads: {mem} vs {mem1} bytes");
+        assert!(
+            per_pair < 30.0,
+            "{threads} threads: {per_pair} extra bytes per pair"
+        );
         let first = one.iter().zip(&many).position(|(a, b)| a != b);
         assert_eq!(first, None, "{threads} threads: first differing number");
         assert_eq!(one.len(), many.len());
@@ -192,4 +200,36 @@ fn frictional_spheres_are_bit_identical_on_any_team() {
 #[test]
 fn frictional_disks_are_bit_identical_on_any_team() {
     same_on_any_team(hex, 120);
+}
+
+/// A threaded frictional run resumed from a checkpoint, into a fresh system and into the one
+/// that already ran past it, continues bit for bit.
+#[test]
+fn threaded_frictional_runs_resume_bit_for_bit() {
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+    pool.install(|| {
+        let mut s = fcc().build().unwrap();
+        for _ in 0..40 {
+            s.step().unwrap();
+        }
+        let cp = s.checkpoint();
+        for _ in 0..40 {
+            s.step().unwrap();
+        }
+        let straight = bits(&s);
+        let mut fresh = fcc().build().unwrap();
+        fresh.restore(&cp).unwrap();
+        for _ in 0..40 {
+            fresh.step().unwrap();
+        }
+        assert!(bits(&fresh) == straight, "resumed into a fresh system");
+        s.restore(&cp).unwrap();
+        for _ in 0..40 {
+            s.step().unwrap();
+        }
+        assert!(
+            bits(&s) == straight,
+            "resumed into the system that ran past the checkpoint"
+        );
+    });
 }

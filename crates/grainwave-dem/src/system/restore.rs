@@ -271,6 +271,9 @@ impl<const D: usize> System<D> {
         }
         let builds = cp.u64s("neighbor_builds", Some(1))?[0];
         self.neighbors.builds = builds;
+        // the frictional loop's maps are keyed on the build count, which now restarts from
+        // the checkpoint's: make them anew
+        self.friction_ws = Default::default();
         Ok(())
     }
 
