@@ -25,6 +25,8 @@ use header::{Dtype, Kind, header_bytes, parse_header};
 use std::path::Path;
 
 mod header;
+mod view;
+pub use view::{NpyView, parse_view};
 
 /// The elements of an array, in C order.
 #[derive(Debug, Clone, PartialEq)]
@@ -306,6 +308,20 @@ fn check_shape(shape: &[usize], len: usize) -> Result<(), String> {
 
 /// Parses the bytes of a `.npy` file. The error says what is wrong.
 pub fn parse(bytes: &[u8]) -> Result<NpyArray, String> {
+    let (h, payload) = split(bytes)?;
+    // the element count (checked against overflow by `split`; strings may have size 0)
+    let n: usize = h.shape.iter().product();
+    let data = decode(payload, &h.dtype, n)?;
+    let data = if h.fortran_order && h.shape.len() > 1 {
+        fortran_to_c(data, &h.shape)
+    } else {
+        data
+    };
+    Ok(NpyArray { shape: h.shape, data })
+}
+
+/// The header of a `.npy` file and exactly the bytes of its elements (checked to be there).
+fn split(bytes: &[u8]) -> Result<(header::Header, &[u8]), String> {
     if bytes.len() < 10 || &bytes[..6] != b"\x93NUMPY" {
         return Err("not a NumPy .npy file (the magic `\\x93NUMPY` is missing)".into());
     }
@@ -344,13 +360,7 @@ pub fn parse(bytes: &[u8]) -> Result<NpyArray, String> {
             payload.len()
         ));
     }
-    let data = decode(&payload[..need], &h.dtype, n)?;
-    let data = if h.fortran_order && h.shape.len() > 1 {
-        fortran_to_c(data, &h.shape)
-    } else {
-        data
-    };
-    Ok(NpyArray { shape: h.shape, data })
+    Ok((h, &payload[..need]))
 }
 
 fn decode(p: &[u8], dt: &Dtype, n: usize) -> Result<NpyData, String> {

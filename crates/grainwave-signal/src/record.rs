@@ -125,7 +125,7 @@ impl SensorRecord {
                     c.len()
                 ));
             }
-            if let Some(j) = c.iter().position(|v| !v.is_finite()) {
+            if let Some(j) = first_non_finite(c) {
                 return Err(format!(
                     "channel `{}` sample {j} is not a finite number",
                     self.channel_names[i]
@@ -150,7 +150,7 @@ impl SensorRecord {
         if self.over_range.len() != k {
             return Err("over_range must have one entry per channel".into());
         }
-        if self.t_s.iter().any(|t| !t.is_finite()) {
+        if first_non_finite(&self.t_s).is_some() {
             return Err("the time axis has non-finite values".into());
         }
         Ok(())
@@ -333,9 +333,22 @@ impl SensorRecord {
     pub fn check_time_axis(&self) -> std::result::Result<(), String> {
         let dt = self.dt_s;
         let t0 = self.t_s[0];
-        for (i, &t) in self.t_s.iter().enumerate() {
-            let expect = t0 + i as f64 * dt;
-            if (t - expect).abs() > 0.01 * dt + 1e-9 * t.abs() {
+        let off = |i: usize, t: f64| (t - (t0 + i as f64 * dt)).abs() > 0.01 * dt + 1e-9 * t.abs();
+        // blocks tested without an early exit inside (vectorised), the sample found in the
+        // first failing block
+        for (b, block) in self.t_s.chunks(BLOCK).enumerate() {
+            let i0 = b * BLOCK;
+            if block
+                .iter()
+                .enumerate()
+                .fold(false, |bad, (k, &t)| bad | off(i0 + k, t))
+            {
+                let (k, &t) = block
+                    .iter()
+                    .enumerate()
+                    .find(|&(k, &t)| off(i0 + k, t))
+                    .expect("a sample of the failing block");
+                let (i, expect) = (i0 + k, t0 + (i0 + k) as f64 * dt);
                 return Err(format!(
                     "t_s is not uniform with dt_s = {dt} s: sample {i} is at {t} s, {expect} s expected"
                 ));
@@ -386,6 +399,37 @@ impl SensorRecord {
         }
         Ok(())
     }
+}
+
+/// Samples per block of the scans of [`first_non_finite`] and the time-axis check.
+const BLOCK: usize = 256;
+
+/// Index of the first NaN or infinite sample (scanned in blocks without an early exit inside,
+/// which vectorises; the index is found in the first failing block).
+pub fn first_non_finite(v: &[f64]) -> Option<usize> {
+    v.chunks(BLOCK).enumerate().find_map(|(b, c)| {
+        let ok = c.iter().fold(true, |ok, x| ok & x.is_finite());
+        (!ok).then(|| {
+            b * BLOCK
+                + c.iter()
+                    .position(|x| !x.is_finite())
+                    .expect("a non-finite sample")
+        })
+    })
+}
+
+/// The largest |x| of finite samples (0 for none): four running maxima, the same value as
+/// one (a maximum does not depend on the order), which vectorises.
+pub fn max_abs(x: &[f64]) -> f64 {
+    let mut acc = [0.0f64; 4];
+    for c in x.chunks_exact(4) {
+        for k in 0..4 {
+            let a = c[k].abs();
+            acc[k] = if a > acc[k] { a } else { acc[k] };
+        }
+    }
+    let rest = x.chunks_exact(4).remainder().iter().map(|v| v.abs());
+    rest.chain(acc).fold(0.0f64, f64::max)
 }
 
 #[cfg(test)]

@@ -225,7 +225,7 @@ fn saturated(x: &[f64], over_range: usize, plateau: usize) -> bool {
     if over_range > 0 {
         return true;
     }
-    let m = x.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let m = crate::record::max_abs(x);
     if m == 0.0 {
         return false;
     }
@@ -539,7 +539,10 @@ pub fn analyze_result(rec: &SensorRecord, cfg: &TofConfig, path: &Path) -> Resul
 /// Reads and analyses one file (result row only).
 pub fn analyze_file(path: &Path, cfg: &TofConfig) -> Result<RecordResult> {
     let rec = crate::read::read_record(path, &read_options(cfg))?;
-    analyze_result(&rec, cfg, path)
+    let r = analyze_result(&rec, cfg, path);
+    // the samples' vectors serve the thread's next record (read::pool)
+    crate::read::pool::recycle(rec);
+    r
 }
 
 /// Reads and analyses one file, keeping the traces.

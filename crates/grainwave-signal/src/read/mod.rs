@@ -12,6 +12,7 @@
 pub mod numpy;
 pub mod picoscope_csv;
 pub mod picoscope_mat;
+pub mod pool;
 pub mod text;
 pub mod units;
 
@@ -132,8 +133,9 @@ pub fn read_record(path: &Path, opts: &ReadOptions) -> Result<SensorRecord> {
             format!("supported: {}", Format::supported_text()),
         )
     })?;
-    let bytes = std::fs::read(path).map_err(|e| grainwave_io::IoError::read(path, e))?;
-    let mut rec = read_bytes(path, &bytes, format, opts)?;
+    // the file's bytes in this thread's reused buffer (pool module docs)
+    let mut rec = pool::with_file(path, |bytes| read_bytes(path, bytes, format, opts))
+        .map_err(|e| grainwave_io::IoError::read(path, e))??;
     if rec.start_unix_s.is_none() && rec.start_simulated_s.is_none() {
         rec.start_unix_s = modified_unix_s(path);
     }

@@ -38,15 +38,20 @@ pub fn read_npz(path: &Path, bytes: &[u8], default_unit: &str) -> Result<SensorR
     ))
 }
 
-/// Reads an `.npy` holding time and channels.
+/// Reads an `.npy` holding time and channels (decoded straight from the file's bytes into
+/// this thread's reused vectors, [`super::pool`]).
 pub fn read_npy(path: &Path, bytes: &[u8], default_unit: &str) -> Result<SensorRecord> {
-    let a = grainwave_io::npy::parse(bytes).map_err(|e| SignalError::file(path, None, e))?;
+    let a = grainwave_io::npy::parse_view(bytes).map_err(|e| SignalError::file(path, None, e))?;
     let help = "store a (1+k, n) array whose first row is the time [s], or write a sensor record NPZ";
-    let shape = a.shape.clone();
-    let v = a
-        .into_f64()
-        .ok_or_else(|| SignalError::file_help(path, None, "the array is not numeric", help))?;
-    let (rows, cols) = match shape.as_slice() {
+    if !a.is_numeric() {
+        return Err(SignalError::file_help(
+            path,
+            None,
+            "the array is not numeric",
+            help,
+        ));
+    }
+    let (rows, cols) = match a.shape() {
         [r, c] => (*r, *c),
         s => {
             return Err(SignalError::file_help(
@@ -78,11 +83,10 @@ pub fn read_npy(path: &Path, bytes: &[u8], default_unit: &str) -> Result<SensorR
         ));
     }
     let series_of = |s: usize, scale: f64| -> Vec<f64> {
-        if row_major {
-            v[s * n..(s + 1) * n].iter().map(|x| x * scale).collect()
-        } else {
-            (0..n).map(|i| v[i * series + s] * scale).collect()
-        }
+        let mut v = super::pool::vec(n);
+        a.lane_into(if row_major { 0 } else { 1 }, s, scale, &mut v)
+            .expect("a lane of a checked 2-D numeric array");
+        v
     };
     let t: Vec<f64> = series_of(0, 1.0);
     let dt = (t[n - 1] - t[0]) / (n - 1) as f64;
