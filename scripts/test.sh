@@ -11,17 +11,38 @@
 #   scripts/test.sh              # everything
 #   scripts/test.sh --rust       # only cargo test --workspace --locked --release
 #   scripts/test.sh --python     # only the Python part
+#   scripts/test.sh --slurm      # only the cluster sweeps against a real one-node Slurm
 #
 # Without python3 the Python part is skipped with a warning, unless GRAINWAVE_REQUIRE_PYTHON=1
-# (CI), where it is an error. A failing pip install always fails the script.
+# (CI), where it is an error. A failing pip install always fails the script. Likewise the
+# Slurm part (scripts/slurm-test.sh: root, Debian's slurm-wlm and munge) is skipped with a
+# warning without them, unless GRAINWAVE_REQUIRE_SLURM=1 (CI installs them).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 what="${1:-all}"
 case "$what" in
-  all | --rust | --python) ;;
-  *) echo "usage: scripts/test.sh [--rust | --python]" >&2; exit 2 ;;
+  all | --rust | --python | --slurm) ;;
+  *) echo "usage: scripts/test.sh [--rust | --python | --slurm]" >&2; exit 2 ;;
 esac
+
+slurm_part() {
+  echo "== scripts/slurm-test.sh (a one-node Slurm cluster)"
+  if ! command -v slurmctld >/dev/null 2>&1 || ! command -v munged >/dev/null 2>&1 || [ "$(id -u)" != 0 ]; then
+    if [ "${GRAINWAVE_REQUIRE_SLURM:-0}" = 1 ]; then
+      echo "error: the Slurm tests need root, slurm-wlm and munge (apt-get install -y slurm-wlm munge), and GRAINWAVE_REQUIRE_SLURM=1" >&2
+      exit 1
+    fi
+    echo "warning: no slurmctld/munged (or not root): the Slurm tests were NOT run (apt-get install -y slurm-wlm munge)" >&2
+    return 0
+  fi
+  scripts/slurm-test.sh target/release/grainwave
+}
+if [ "$what" = --slurm ]; then
+  cargo build --release --locked -p grainwave
+  slurm_part
+  exit 0
+fi
 
 if [ "$what" != --python ]; then
   echo "== cargo test --workspace --locked --release"
@@ -67,3 +88,4 @@ fi
 cp target/release/lib_grainwave.so python/grainwave/_grainwave.abi3.so
 export PYTHONPATH="$PWD/python${PYTHONPATH:+:$PYTHONPATH}"
 GRAINWAVE_BIN="$PWD/target/release/grainwave" python -m pytest -p no:cacheprovider -q python/tests
+slurm_part

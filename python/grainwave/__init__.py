@@ -1,7 +1,9 @@
 """grainwave from Python: pressure waves in granular media.
 
 - :class:`Scenario`, :class:`Run`, :func:`sweep`: DEM scenarios (the TOML files of
-  ``grainwave run``), their runs with NumPy time series, arrivals and contacts, and sweeps.
+  ``grainwave run``), their runs with NumPy time series, arrivals and contacts, and sweeps;
+  :func:`slurm_sweep`, :func:`sweep_variant`, :func:`sweep_status`, :func:`sweep_collect`:
+  sweeps written for a Slurm job array and collected (``grainwave sweep --slurm``).
 - :mod:`grainwave.signal`: SciPy-identical Butterworth filters, ObsPy-identical pickers,
   sensor records, time of flight and speed-against-amplitude fits (``grainwave tof``).
 - :mod:`grainwave.video`: Phantom CINE files and image sequences as sequences of NumPy
@@ -26,7 +28,7 @@ from ._grainwave import (
     SimulationError,
     __version__,
 )
-from ._sweep import SweepResult, sweep
+from ._sweep import SweepResult, slurm_sweep, sweep, sweep_collect, sweep_status, sweep_variant
 from . import photoelastic, signal, video
 
 __all__ = [
@@ -34,6 +36,10 @@ __all__ = [
     "Scenario",
     "Run",
     "sweep",
+    "slurm_sweep",
+    "sweep_variant",
+    "sweep_status",
+    "sweep_collect",
     "SweepResult",
     "load",
     "run",

@@ -122,6 +122,26 @@ def sweep_rows(
     overwrite: bool = False,
     scale: str = "log",
 ) -> list[dict[str, Any]]: ...
+def slurm_sweep_write(
+    scenario: Scenario,
+    axes: Mapping[str, Any] | Sequence[str] | str,
+    out: PathLike,
+    partition: str | None = None,
+    time: str | None = None,
+    cpus_per_task: int = 1,
+    max_parallel: int | None = None,
+    sbatch_extra: PathLike | None = None,
+    checkpoint_every: str | None = None,
+    force: bool = False,
+    scale: str = "log",
+    binary: PathLike | None = None,
+    submit: bool = False,
+    resubmit_failed: bool = False,
+    overwrite: bool = False,
+) -> dict[str, Any]: ...
+def sweep_variant_run(dir: PathLike, index: int, threads: int | None = None) -> dict[str, Any]: ...
+def sweep_status_rows(dir: PathLike) -> list[dict[str, Any]]: ...
+def sweep_collect_rows(dir: PathLike) -> list[dict[str, Any]]: ...
 
 class Record:
     """A triggered multi-channel record; t_s = (i − n_pretrigger)·dt_s [s]."""

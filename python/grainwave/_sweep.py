@@ -104,3 +104,99 @@ def sweep(
     )
     keys = [k for k in _keys_of(axes) if any(k in r["sets"] for r in rows)]
     return SweepResult(rows, keys)
+
+
+def slurm_sweep(
+    scenario,
+    axes,
+    out,
+    *,
+    partition: str | None = None,
+    time: str | None = None,
+    cpus_per_task: int = 1,
+    max_parallel: int | None = None,
+    sbatch_extra=None,
+    checkpoint_every: str | None = None,
+    force: bool = False,
+    scale: str = "log",
+    binary=None,
+    submit: bool = False,
+    resubmit_failed: bool = False,
+    overwrite: bool = False,
+) -> dict:
+    """Writes a sweep for a Slurm job array into the folder ``out``, as ``grainwave sweep
+    SCENARIO --set ... --slurm --out OUT`` does: ``manifest.json`` (each variant with its
+    resolved scenario) and ``sweep.sbatch`` (``--array=0-(N-1)%max_parallel``; each task runs
+    ``grainwave sweep --variant $SLURM_ARRAY_TASK_ID OUT`` on ``cpus_per_task`` threads).
+
+    ``scenario`` and ``axes`` are those of :func:`sweep`. ``partition``, ``time``
+    (``"02:00:00"``), ``sbatch_extra`` (a file of extra ``#SBATCH`` lines) go into the
+    script; ``checkpoint_every`` (steps or ``"2ms"``) lets a 2-D/3-D task killed at its time
+    limit resume. ``binary``: the grainwave CLI the tasks run (default ``$GRAINWAVE_BIN``,
+    else ``grainwave`` on the PATH). ``submit``: submit with ``sbatch`` (the first time all
+    variants; later nothing, unless ``resubmit_failed``, which sends the failed, interrupted
+    and missing ones). A folder holding the same sweep keeps its results; another sweep's
+    folder is refused unless ``overwrite``.
+
+    Returns ``{"dir", "script", "variants", "existing", "invalid", "job_id", "submitted"}``.
+    Follow it with :func:`sweep_status`, collect it with :func:`sweep_collect`; without Slurm,
+    :func:`sweep_variant` runs the variants here.
+    """
+    from ._grainwave import Scenario, slurm_sweep_write
+
+    if not isinstance(scenario, Scenario):
+        scenario = Scenario(scenario)
+    return slurm_sweep_write(
+        scenario,
+        axes,
+        out,
+        partition=partition,
+        time=time,
+        cpus_per_task=cpus_per_task,
+        max_parallel=max_parallel,
+        sbatch_extra=sbatch_extra,
+        checkpoint_every=checkpoint_every,
+        force=force,
+        scale=scale,
+        binary=binary,
+        submit=submit,
+        resubmit_failed=resubmit_failed,
+        overwrite=overwrite,
+    )
+
+
+def sweep_variant(dir, index: int, *, threads: int | None = None) -> dict:
+    """Runs variant ``index`` of the cluster sweep folder ``dir`` here (what an array task
+    runs; ``grainwave sweep --variant K DIR``): skipped when its summary exists, resumed
+    from its checkpoint when it has one. A failing variant writes its ``failure.txt`` and
+    returns ``state="failed"`` with the error, not an exception. Returns ``{"index",
+    "state", "folder", "error"}``."""
+    from ._grainwave import sweep_variant_run
+
+    return sweep_variant_run(dir, index, threads=threads)
+
+
+def sweep_status(dir) -> list[dict]:
+    """Each variant's state in the cluster sweep folder ``dir`` (``grainwave sweep status``):
+    dicts with ``index``, ``sets``, ``state`` (``"done"``, ``"failed"``, ``"running"``,
+    ``"pending"``, ``"interrupted"``), ``note`` (the error, the job, the checkpoint),
+    ``job_id`` and ``folder``; from the files and, where Slurm is, ``squeue``."""
+    from ._grainwave import sweep_status_rows
+
+    return sweep_status_rows(dir)
+
+
+def sweep_collect(dir) -> SweepResult:
+    """Writes ``sweep.csv``, the plots and ``summary.json`` of the cluster sweep folder
+    ``dir`` (``grainwave sweep collect``: the files of a local sweep) and returns its rows as
+    a :class:`SweepResult`, as :func:`sweep` does. Variants not finished have ``status`` of
+    their state (``"pending"``, ``"running"``, ``"interrupted"``) and no summary."""
+    from ._grainwave import sweep_collect_rows
+
+    rows = sweep_collect_rows(dir)
+    keys: list[str] = []
+    for r in rows:
+        for k in r["sets"]:
+            if k not in keys:
+                keys.append(k)
+    return SweepResult(rows, keys)

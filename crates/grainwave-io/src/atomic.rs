@@ -10,6 +10,14 @@ pub fn write(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
     write_with(path, |w| w.write_all(bytes))
 }
 
+/// The permissions a result file is created with: rw for everyone, less the umask (0644 as a
+/// rule), as `File::create` gives; temporary files are otherwise created private (0600),
+/// which would leave every file written through a temporary unreadable to a lab's group.
+pub fn ordinary_permissions() -> std::fs::Permissions {
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::Permissions::from_mode(0o666)
+}
+
 /// Writes to `path` atomically through a buffered writer handed to `fill`.
 pub fn write_with<F>(path: &Path, fill: F) -> Result<(), IoError>
 where

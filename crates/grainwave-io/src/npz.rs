@@ -89,10 +89,13 @@ impl NpzWriter {
             _ => Path::new("."),
         };
         let tmp = tempfile::Builder::new()
+            .permissions(crate::atomic::ordinary_permissions())
             .prefix(".grainwave-")
             .suffix(".tmp")
             .tempfile_in(dir)
             .map_err(|e| IoError::write(path, e))?;
+        // removed by the Ctrl-C handler if the command is interrupted before `finish`
+        crate::cleanup::register(tmp.path());
         Ok(NpzWriter {
             path: path.to_path_buf(),
             zip: Some(zip::ZipWriter::new(tmp)),
@@ -178,7 +181,10 @@ impl NpzWriter {
             .finish()
             .map_err(|e| IoError::write(&path, std::io::Error::other(e)))?;
         tmp.as_file().sync_all().map_err(|e| IoError::write(&path, e))?;
-        tmp.persist(&path).map_err(|e| IoError::write(&path, e.error))?;
+        let tmp_path = tmp.path().to_path_buf();
+        let placed = tmp.persist(&path).map_err(|e| IoError::write(&path, e.error));
+        crate::cleanup::unregister(&tmp_path);
+        placed?;
         Ok(path)
     }
 }
@@ -186,6 +192,21 @@ impl NpzWriter {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn archives_get_the_permissions_of_an_ordinary_file() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("a.npz");
+        let mut w = NpzWriter::new(&p).unwrap();
+        w.add("x", &[2], &[1.0f64, 2.0]).unwrap();
+        w.finish().unwrap();
+        let plain = dir.path().join("plain.txt");
+        std::fs::File::create(&plain).unwrap();
+        let mode = |f: &Path| std::fs::metadata(f).unwrap().permissions().mode() & 0o777;
+        // as File::create under the same umask (0644 as a rule), not a temporary's 0600
+        assert_eq!(mode(&p), mode(&plain));
+    }
 
     #[test]
     fn roundtrip_stored_and_compressed() {

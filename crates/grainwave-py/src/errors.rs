@@ -169,7 +169,9 @@ pub fn run(e: grainwave_sim::RunError) -> PyErr {
             help.map(|h| h.replace("--force", "force=True")),
         ),
         E::Interrupted { step } => RunInterrupted::new_err(format!("interrupted at step {step}")),
-        E::Restart { .. } => PyValueError::new_err(with_help(e.to_string(), help.as_deref())),
+        E::Restart { .. } | E::Sweep { .. } => {
+            PyValueError::new_err(with_help(e.to_string(), help.as_deref()))
+        }
     }
 }
 

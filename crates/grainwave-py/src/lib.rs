@@ -28,6 +28,7 @@ pub mod run;
 pub mod scenario;
 pub mod signal;
 pub mod sweep;
+pub mod sweep_cluster;
 pub mod tof;
 pub mod video;
 
@@ -46,6 +47,9 @@ mod _grainwave {
 
     #[pymodule_export]
     use crate::sweep::sweep_rows;
+
+    #[pymodule_export]
+    use crate::sweep_cluster::{slurm_sweep_write, sweep_collect_rows, sweep_status_rows, sweep_variant_run};
 
     #[pymodule_export]
     use crate::record::{PyRecord, read_record};

@@ -52,7 +52,7 @@ fn status_and_error(v: &Variant) -> (&'static str, Option<String>) {
 
 /// `KEY=VALUES` strings from a dict `{key: [values] | "lin:A:B:N" | "log:A:B:N" | "v1,v2"}`
 /// or a list of such strings.
-fn axis_strings(axes: &Bound<'_, PyAny>) -> PyResult<Vec<String>> {
+pub(crate) fn axis_strings(axes: &Bound<'_, PyAny>) -> PyResult<Vec<String>> {
     let bad = |k: &str, m: String| errors::scenario_key(k, format!("at `{k}`: {m}"));
     if let Ok(d) = axes.cast::<PyDict>() {
         let mut out = Vec::new();
@@ -124,7 +124,7 @@ fn run_variant(
 }
 
 /// The value of `key` in a variant's sets, as a Python object (a number when it is one).
-fn set_value<'py>(py: Python<'py>, raw: &str) -> PyResult<Bound<'py, PyAny>> {
+pub(crate) fn set_value<'py>(py: Python<'py>, raw: &str) -> PyResult<Bound<'py, PyAny>> {
     let v = grainwave_sim::scenario::overrides::parse_value(raw);
     crate::convert::toml_to_py(py, &v)
 }

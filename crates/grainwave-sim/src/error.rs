@@ -49,6 +49,17 @@ pub enum RunError {
         /// what does not fit
         message: String,
     },
+    /// A cluster sweep's folder or manifest is unusable ([`crate::sweep::cluster`]).
+    #[error("{}: {message}", path.display())]
+    #[diagnostic(code(grainwave::sweep::folder), help("{help}"))]
+    Sweep {
+        /// the sweep folder or the file in it
+        path: std::path::PathBuf,
+        /// what is wrong
+        message: String,
+        /// what would be valid
+        help: String,
+    },
     /// The run was interrupted.
     #[error("interrupted at step {step}")]
     #[diagnostic(code(grainwave::run::interrupted))]

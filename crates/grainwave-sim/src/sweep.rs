@@ -8,6 +8,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 use std::path::Path;
 
+pub mod cluster;
 mod outputs;
 
 /// One swept key and its values (TOML value texts).
@@ -142,9 +143,13 @@ impl Row {
     }
 }
 
+/// The file of each bead's arrival time in a chain variant's folder (`index,arrival_s`;
+/// empty where the wave did not arrive), read back by `sweep collect` for `sweep_arrivals`.
+pub const ARRIVALS_FILE: &str = "arrivals.csv";
+
 /// Runs one variant; writes its folder into `dir` when given; returns its summary and, for
 /// a chain, each bead's arrival time.
-fn run_variant(
+pub(crate) fn run_variant(
     loaded: &scenario::Loaded,
     opts: &Options,
     dir: Option<&Path>,
@@ -171,6 +176,15 @@ fn run_variant(
                     &d.join("scenario.resolved.toml"),
                     chain::outputs::resolved_scenario(&outcome).as_bytes(),
                 )?;
+                let mut csv = String::from("index,arrival_s\n");
+                for (i, a) in outcome.arrivals.arrival_s.iter().enumerate() {
+                    // shortest round-trip digits: collected sweeps plot the same numbers
+                    csv.push_str(&format!(
+                        "{i},{}\n",
+                        a.map(chain::outputs::num).unwrap_or_default()
+                    ));
+                }
+                atomic::write(&d.join(ARRIVALS_FILE), csv.as_bytes())?;
             }
             Ok((json(&summary), outcome.arrivals.arrival_s.clone()))
         }

@@ -10,6 +10,7 @@ fn temp_beside(target: &Path) -> Result<tempfile::NamedTempFile> {
         _ => Path::new("."),
     };
     tempfile::Builder::new()
+        .permissions(grainwave_io::atomic::ordinary_permissions())
         .prefix(".grainwave-anim-")
         .suffix(".partial")
         .tempfile_in(dir)

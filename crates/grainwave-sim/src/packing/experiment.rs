@@ -24,6 +24,9 @@ pub struct Control {
     pub resume: Option<Resume>,
     /// write `checkpoint.npz` into the run folder every so many steps and at the end
     pub checkpoint_every: Option<u64>,
+    /// write the checkpoints here instead of into the run folder (a cluster sweep keeps
+    /// them outside the variant's unfinished folder, so that a killed task can resume)
+    pub checkpoint_path: Option<std::path::PathBuf>,
 }
 
 /// Runs `plan` (of `loaded`); with `dir`, writes every output there (frames stream into it
@@ -61,7 +64,13 @@ pub fn run_with<const D: usize>(
         r.restore(&mut sys)?;
     }
     let mut checkpoints = match (dir, control.checkpoint_every) {
-        (Some(d), Some(every)) => Some(CheckpointWriter::new(plan, d, every)),
+        (Some(d), Some(every)) => {
+            let file = control
+                .checkpoint_path
+                .clone()
+                .unwrap_or_else(|| d.join(super::restart::CHECKPOINT_FILE));
+            Some(CheckpointWriter::new(plan, &file, every))
+        }
         _ => None,
     };
     let network = match dir {

@@ -162,10 +162,11 @@ pub struct CheckpointWriter {
 }
 
 impl CheckpointWriter {
-    /// Checkpoints of `plan`'s run every `every` steps into `dir`.
-    pub fn new<const D: usize>(plan: &Plan<D>, dir: &Path, every: u64) -> Self {
+    /// Checkpoints of `plan`'s run every `every` steps into `file` (`checkpoint.npz` of the
+    /// run folder, as a rule).
+    pub fn new<const D: usize>(plan: &Plan<D>, file: &Path, every: u64) -> Self {
         CheckpointWriter {
-            path: dir.join(CHECKPOINT_FILE),
+            path: file.to_path_buf(),
             every: every.max(1),
             physics: physics::physics_keys(&plan.loaded.scenario),
             scenario: plan.loaded.name.clone(),

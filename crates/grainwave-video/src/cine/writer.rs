@@ -181,6 +181,7 @@ impl CineWriter {
             .map(|n| n.to_string_lossy().to_string())
             .unwrap_or_else(|| "movie.cine".into());
         let tmp = tempfile::Builder::new()
+            .permissions(grainwave_io::atomic::ordinary_permissions())
             .prefix(&format!(".{name}."))
             .suffix(".partial")
             .tempfile_in(&dir)
@@ -318,6 +319,7 @@ impl CineWriter {
                 _ => PathBuf::from("."),
             };
             let mut fin = tempfile::Builder::new()
+                .permissions(grainwave_io::atomic::ordinary_permissions())
                 .prefix(".grainwave-cine-")
                 .suffix(".partial")
                 .tempfile_in(&dir)

@@ -75,6 +75,7 @@ pub(crate) fn atomic_write(
         _ => Path::new("."),
     };
     let mut tmp = tempfile::Builder::new()
+        .permissions(grainwave_io::atomic::ordinary_permissions())
         .prefix(".grainwave-")
         .suffix(".partial")
         .tempfile_in(dir)

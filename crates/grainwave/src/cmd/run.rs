@@ -137,6 +137,7 @@ fn run_packing<const D: usize>(
     let control = packing::experiment::Control {
         resume,
         checkpoint_every: every.map(|e| e.steps(plan.dt_s)),
+        checkpoint_path: None,
     };
     let target = args.out.clone().unwrap_or_else(|| default_out(&args.scenario));
     let out = OutDir::create(&target, args.overwrite)?;

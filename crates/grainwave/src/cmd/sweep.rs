@@ -1,22 +1,33 @@
-//! `grainwave sweep SCENARIO.toml --set KEY=V1,V2,...`: a grid of variants in parallel.
+//! `grainwave sweep SCENARIO.toml --set KEY=V1,V2,...`: a grid of variants in parallel; with
+//! `--slurm`, a folder for a Slurm job array instead ([`cluster`]: `--variant`, `status`,
+//! `collect`).
 use grainwave_io::outdir::OutDir;
 use grainwave_sim::chain::Options;
 use grainwave_sim::sweep::{self, Scale};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 
+mod cluster;
+
 /// Arguments of `grainwave sweep`.
 #[derive(clap::Args, Debug)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
 pub struct Args {
-    /// scenario file (TOML)
-    pub scenario: PathBuf,
+    /// status or collect of a cluster sweep folder
+    #[command(subcommand)]
+    pub action: Option<cluster::Action>,
+    /// scenario file (TOML); with --variant, the sweep folder that --slurm wrote
+    #[arg(required = true)]
+    pub scenario: Option<PathBuf>,
     /// a swept key: KEY=V1,V2,... or KEY=lin:A:B:N or KEY=log:A:B:N; a single value is a fixed
     /// override; several swept keys form a Cartesian grid (repeatable)
-    #[arg(long = "set", value_name = "KEY=VALUES", required = true)]
+    #[arg(long = "set", value_name = "KEY=VALUES", required_unless_present = "variant")]
     pub sets: Vec<String>,
     /// output folder (default: runs/<scenario stem>-sweep/)
     #[arg(long)]
     pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub cluster: cluster::SlurmArgs,
     /// replace an existing output folder
     #[arg(long)]
     pub overwrite: bool,
@@ -47,9 +58,50 @@ pub struct Args {
 
 /// Runs the command.
 pub fn run(args: Args) -> miette::Result<()> {
+    if let Some(action) = args.action {
+        return cluster::run_action(action);
+    }
+    let scenario = args.scenario.clone().expect("clap requires the scenario");
+    if let Some(which) = &args.cluster.variant {
+        return cluster::run_variants(&scenario, which, args.threads, args.quiet);
+    }
+    let (fixed, axes) = parse_sets(&args.sets)?;
+    // fail early on a broken scenario
+    let base = grainwave_sim::scenario::load(&scenario, &fixed)?;
+    let stem = scenario
+        .file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_else(|| "sweep".into());
+    let target = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("runs").join(format!("{stem}-sweep")));
+    if args.cluster.slurm {
+        return cluster::write(&args, &scenario, &base, &fixed, &axes, &target);
+    }
+    args.cluster.refuse_without_slurm()?;
+    run_local(&args, &scenario, &fixed, &axes, &target)
+}
+
+/// The plot settings of the flags.
+fn speed_plot(args: &Args) -> sweep::SpeedPlot {
+    sweep::SpeedPlot {
+        scale: if args.scale == "linear" {
+            Scale::Linear
+        } else {
+            Scale::Log
+        },
+        against: args.against.clone(),
+        reference_slopes: args.reference_slopes.clone(),
+        fit_min: args.fit_min,
+    }
+}
+
+/// `--set` flags into fixed overrides (one value) and swept axes (two or more).
+fn parse_sets(sets: &[String]) -> miette::Result<(Vec<String>, Vec<sweep::Axis>)> {
     let mut fixed = Vec::new();
     let mut axes = Vec::new();
-    for raw in &args.sets {
+    for raw in sets {
         let axis = sweep::parse_axis(raw).map_err(|e| {
             miette::miette!(
                 help = "e.g. --set striker.velocity=0.01,0.1,1 or --set chain.gap=lin:0:1e-3:5",
@@ -68,18 +120,18 @@ pub fn run(args: Args) -> miette::Result<()> {
             "no swept key: give at least one --set KEY with two or more values"
         );
     }
-    // fail early on a broken scenario
-    grainwave_sim::scenario::load(&args.scenario, &fixed)?;
-    let stem = args
-        .scenario
-        .file_stem()
-        .map(|s| s.to_string_lossy().to_string())
-        .unwrap_or_else(|| "sweep".into());
-    let target = args
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("runs").join(format!("{stem}-sweep")));
-    let out = OutDir::create(&target, args.overwrite)?;
+    Ok((fixed, axes))
+}
+
+/// The sweep on this machine's cores.
+fn run_local(
+    args: &Args,
+    scenario: &std::path::Path,
+    fixed: &[String],
+    axes: &[sweep::Axis],
+    target: &std::path::Path,
+) -> miette::Result<()> {
+    let out = OutDir::create(target, args.overwrite)?;
     let total: usize = axes.iter().map(|a| a.values.len()).product();
     let bar = if args.quiet {
         ProgressBar::hidden()
@@ -96,26 +148,17 @@ pub fn run(args: Args) -> miette::Result<()> {
     let runs_dir = out.path().join("runs");
     let rows = pool.install(|| {
         sweep::run(
-            &args.scenario,
-            &fixed,
-            &axes,
+            scenario,
+            fixed,
+            axes,
             &Options { force: args.force },
             Some(&runs_dir),
             &|| bar.inc(1),
         )
     });
     bar.finish_and_clear();
-    let plot = sweep::SpeedPlot {
-        scale: if args.scale == "linear" {
-            Scale::Linear
-        } else {
-            Scale::Log
-        },
-        against: args.against.clone(),
-        reference_slopes: args.reference_slopes.clone(),
-        fit_min: args.fit_min,
-    };
-    if let Err(e) = sweep::write(&rows, &axes, &plot, out.path()) {
+    let plot = speed_plot(args);
+    if let Err(e) = sweep::write(&rows, axes, &plot, out.path()) {
         out.fail(&format!("writing the sweep failed: {e}"))?;
         return Err(e.into());
     }
@@ -124,9 +167,22 @@ pub fn run(args: Args) -> miette::Result<()> {
         println!(
             "grainwave sweep: {} variants of {}",
             rows.len(),
-            args.scenario.display()
+            scenario.display()
         );
-        for r in &rows {
+        print_rows(&rows);
+        println!("  output: {}", path.display());
+    }
+    let failed = rows.iter().filter(|r| r.status == "failed").count();
+    if failed == rows.len() {
+        miette::bail!("every variant failed; see {}", path.join("sweep.csv").display());
+    }
+    Ok(())
+}
+
+/// The console table of a sweep's rows.
+fn print_rows(rows: &[sweep::Row]) {
+    {
+        for r in rows {
             let v = r.number("wave.speed_m_per_s");
             match (&r.error, v) {
                 (Some(e), _) => println!(
@@ -137,14 +193,11 @@ pub fn run(args: Args) -> miette::Result<()> {
                     e.lines().next().unwrap_or("")
                 ),
                 (None, Some(v)) => println!("  {:>4}  {:<40}  V = {v:.5} m/s", r.index, r.sets.join(" ")),
+                (None, None) if r.summary.is_none() => {
+                    println!("  {:>4}  {:<40}  {}", r.index, r.sets.join(" "), r.status)
+                }
                 (None, None) => println!("  {:>4}  {:<40}  no front", r.index, r.sets.join(" ")),
             }
         }
-        println!("  output: {}", path.display());
     }
-    let failed = rows.iter().filter(|r| r.status == "failed").count();
-    if failed == rows.len() {
-        miette::bail!("every variant failed; see {}", path.join("sweep.csv").display());
-    }
-    Ok(())
 }
