@@ -35,12 +35,34 @@ impl Registry {
         paths
             .into_iter()
             .filter(|p| match std::fs::symlink_metadata(p) {
-                Ok(m) if m.is_dir() => std::fs::remove_dir_all(p).is_ok(),
+                Ok(m) if m.is_dir() => remove_folder(p),
                 Ok(_) => std::fs::remove_file(p).is_ok(),
                 Err(_) => false,
             })
             .collect()
     }
+}
+
+/// Removes a folder that another thread of the process may still be writing into (a run
+/// streaming frames into its staging folder when Ctrl-C arrives): renamed first, so that
+/// files created by path afterwards fail instead of refilling it, then removed, retried
+/// while a write that had already started lands.
+fn remove_folder(path: &Path) -> bool {
+    let mut doomed = path.as_os_str().to_owned();
+    doomed.push(".removing");
+    let doomed = PathBuf::from(doomed);
+    let target = if std::fs::rename(path, &doomed).is_ok() {
+        doomed
+    } else {
+        path.to_path_buf()
+    };
+    for _ in 0..50 {
+        if std::fs::remove_dir_all(&target).is_ok() || !target.exists() {
+            return true;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    false
 }
 
 static PENDING: Registry = Registry::new();
@@ -85,5 +107,36 @@ mod tests {
         assert_eq!(removed.len(), 2, "{removed:?}");
         assert!(!f.exists() && !d.exists() && keep.exists());
         assert!(reg.remove_all().is_empty());
+    }
+
+    #[test]
+    fn a_folder_another_thread_is_writing_into_is_removed_whole() {
+        use std::sync::Arc;
+        use std::sync::atomic::{AtomicBool, Ordering};
+        let reg = Registry::new();
+        let root = tempfile::tempdir().unwrap();
+        let d = root.path().join(".run.partial-1");
+        std::fs::create_dir(&d).unwrap();
+        let stop = Arc::new(AtomicBool::new(false));
+        let (d2, stop2) = (d.clone(), stop.clone());
+        // a run streaming frames into its staging folder when Ctrl-C arrives
+        let writer = std::thread::spawn(move || {
+            let mut i = 0u64;
+            while !stop2.load(Ordering::Relaxed) {
+                let _ = std::fs::write(d2.join(format!("frame_{i:06}.vtp")), [0u8; 512]);
+                i += 1;
+            }
+        });
+        std::thread::sleep(std::time::Duration::from_millis(30));
+        reg.register(&d);
+        let removed = reg.remove_all();
+        stop.store(true, Ordering::Relaxed);
+        writer.join().unwrap();
+        assert_eq!(removed, vec![d.clone()]);
+        let left: Vec<_> = std::fs::read_dir(root.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert!(left.is_empty(), "{left:?}");
     }
 }

@@ -111,6 +111,18 @@ fn a_slurm_sweep_run_by_hand_collects_to_the_local_sweep() {
         assert!(script.contains(line), "{line} not in\n{script}");
     }
     assert_eq!(states(&cl), ["pending"; 3]);
+    let t = refused(&["sweep", "collect", cl.to_str().unwrap()]);
+    assert!(t.contains("no variant has finished"), "{t}");
+    assert!(!cl.join("sweep.csv").exists());
+    let t = refused(&[
+        "sweep",
+        "--variant",
+        "0",
+        cl.to_str().unwrap(),
+        "--set",
+        "chain.count=50",
+    ]);
+    assert!(t.contains("do not apply"), "{t}");
     // each variant reproduces on its own: one by hand, then the rest as a local runner
     ok(&["sweep", "--variant", "1", cl.to_str().unwrap(), "-q"]);
     assert_eq!(states(&cl), ["pending", "done", "pending"]);

@@ -63,6 +63,12 @@ pub fn run(args: Args) -> miette::Result<()> {
     }
     let scenario = args.scenario.clone().expect("clap requires the scenario");
     if let Some(which) = &args.cluster.variant {
+        if !args.sets.is_empty() || args.cluster.slurm || args.out.is_some() {
+            miette::bail!(
+                help = "grainwave sweep --variant K DIR [--threads N]",
+                "--variant runs a variant of a sweep folder as its manifest has it: --set, --slurm and --out do not apply"
+            );
+        }
         return cluster::run_variants(&scenario, which, args.threads, args.quiet);
     }
     let (fixed, axes) = parse_sets(&args.sets)?;

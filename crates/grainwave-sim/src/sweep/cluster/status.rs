@@ -176,6 +176,16 @@ pub struct Collected {
 /// their state (`pending`, `running`, `interrupted`) and no numbers.
 pub fn collect(dir: &Path) -> Result<Collected, RunError> {
     let (manifest, states, _) = status(dir)?;
+    if states
+        .iter()
+        .all(|s| !matches!(s.state, State::Done | State::Failed))
+    {
+        return Err(RunError::Sweep {
+            path: dir.to_path_buf(),
+            message: "no variant has finished yet: nothing to collect".into(),
+            help: "`grainwave sweep status DIR` says where each variant is".into(),
+        });
+    }
     let mut rows = Vec::with_capacity(states.len());
     for s in &states {
         let mut row = Row {

@@ -143,7 +143,7 @@ pub fn run_action(action: Action) -> miette::Result<()> {
             if c.states.iter().all(|s| s.state != State::Done) {
                 miette::bail!(
                     help = "grainwave sweep status DIR says why",
-                    "no variant of {} has finished",
+                    "every finished variant of {} failed",
                     dir.display()
                 );
             }
