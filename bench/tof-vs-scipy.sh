@@ -3,6 +3,7 @@
 # thread each, interleaved repetitions, on this machine:
 #
 #   bench/tof-vs-scipy.sh [RECORDS=1000] [REPS=3]
+#   FORMAT=npz bench/tof-vs-scipy.sh      # the same records as sensor-record NPZ files
 #
 # The records (3 × 25,000 samples at 1 µs: time and two channels) are written once by
 # bench/gen_tof_records.py into $TOF_DIR (default /tmp/grainwave-tof-bench-N). grainwave runs
@@ -25,10 +26,12 @@ if [ ! -x "$GW" ]; then
     echo "tof-vs-scipy: building grainwave (cargo build --release -p grainwave)" >&2
     (cd "$ROOT" && cargo build --release -p grainwave >&2)
 fi
-DIR=${TOF_DIR:-/tmp/grainwave-tof-bench-$N}
-if [ "$(find "$DIR" -name '*.npy' 2>/dev/null | wc -l)" -ne "$N" ]; then
+FORMAT=${FORMAT:-npy}
+case $FORMAT in npy | npz) ;; *) die "FORMAT must be npy or npz, got '$FORMAT'" ;; esac
+DIR=${TOF_DIR:-/tmp/grainwave-tof-bench-$FORMAT-$N}
+if [ "$(find "$DIR" -name "*.$FORMAT" 2>/dev/null | wc -l)" -ne "$N" ]; then
     rm -rf "$DIR"
-    "$PYTHON" "$ROOT/bench/gen_tof_records.py" "$DIR" "$N" 25000
+    "$PYTHON" "$ROOT/bench/gen_tof_records.py" "$DIR" "$N" 25000 "$FORMAT"
 fi
 OUT=$(mktemp -d)
 trap 'rm -rf "$OUT"' EXIT

@@ -27,30 +27,67 @@ pub fn read(path: &Path) -> Result<BTreeMap<String, NpyArray>, IoError> {
 
 /// Parses the bytes of an `.npz` file. The error names the member when one is bad.
 pub fn read_bytes(bytes: &[u8]) -> Result<BTreeMap<String, NpyArray>, String> {
+    let mut out = BTreeMap::new();
+    let mut scratch = Vec::new();
+    visit_members(bytes, &mut scratch, |key, member| {
+        let arr = npy::parse(member).map_err(|m| format!("member `{key}`: {m}"))?;
+        out.insert(key.to_string(), arr);
+        Ok(())
+    })?;
+    Ok(out)
+}
+
+/// Hands each member of the `.npz` archive in `bytes` to `f` as its name (without `.npy`)
+/// and its `.npy` bytes, without decoding: a stored member (`np.savez`) is the slice of
+/// `bytes` it occupies, its CRC-32 checked; a compressed one (`np.savez_compressed`) is
+/// inflated into `scratch`, which the caller may reuse across archives. Readers of many
+/// files ([`crate::npy::parse_view`]) decode the elements straight into their own buffers.
+pub fn visit_members(
+    bytes: &[u8],
+    scratch: &mut Vec<u8>,
+    mut f: impl FnMut(&str, &[u8]) -> Result<(), String>,
+) -> Result<(), String> {
     let mut zip = zip::ZipArchive::new(std::io::Cursor::new(bytes))
         .map_err(|e| format!("not a valid .npz (zip) archive: {e}"))?;
-    let mut out = BTreeMap::new();
-    let mut buf = Vec::new();
     for i in 0..zip.len() {
-        let mut f = zip
+        let mut m = zip
             .by_index(i)
             .map_err(|e| format!("cannot open member {i} of the .npz archive: {e}"))?;
-        if f.is_dir() {
+        if m.is_dir() {
             continue;
         }
-        let name = f
+        let name = m
             .name()
             .map_err(|e| format!("bad member name in the .npz archive: {e}"))?
             .to_string();
-        buf.clear();
-        buf.reserve(f.size() as usize);
-        f.read_to_end(&mut buf)
-            .map_err(|e| format!("cannot read member `{name}`: {e}"))?;
-        let arr = npy::parse(&buf).map_err(|m| format!("member `{name}`: {m}"))?;
         let key = name.strip_suffix(".npy").unwrap_or(&name).to_string();
-        out.insert(key, arr);
+        let stored = (m.compression() == zip::CompressionMethod::Stored && !m.encrypted())
+            .then(|| m.data_start())
+            .flatten()
+            .and_then(|start| {
+                let (a, n) = (
+                    usize::try_from(start).ok()?,
+                    usize::try_from(m.compressed_size()).ok()?,
+                );
+                bytes.get(a..a.checked_add(n)?)
+            });
+        match stored {
+            Some(member) => {
+                if crc32fast::hash(member) != m.crc32() {
+                    return Err(format!("member `{name}` is damaged (CRC-32 mismatch)"));
+                }
+                f(&key, member)?;
+            }
+            None => {
+                scratch.clear();
+                scratch.reserve(m.size() as usize);
+                m.read_to_end(scratch)
+                    .map_err(|e| format!("cannot read member `{name}`: {e}"))?;
+                f(&key, scratch)?;
+            }
+        }
     }
-    Ok(out)
+    Ok(())
 }
 
 /// Writes an `.npz` archive member by member into a temporary file beside the target; the
@@ -206,6 +243,42 @@ mod tests {
         let mode = |f: &Path| std::fs::metadata(f).unwrap().permissions().mode() & 0o777;
         // as File::create under the same umask (0644 as a rule), not a temporary's 0600
         assert_eq!(mode(&p), mode(&plain));
+    }
+
+    #[test]
+    fn stored_members_are_slices_checked_by_crc_and_compressed_ones_inflate_alike() {
+        let dir = tempfile::tempdir().unwrap();
+        let x: Vec<f64> = (0..500).map(|i| (i as f64 * 0.1).cos()).collect();
+        let mut members = Vec::new();
+        for compressed in [false, true] {
+            let p = dir.path().join(format!("m{compressed}.npz"));
+            let mut w = if compressed {
+                NpzWriter::compressed(&p).unwrap()
+            } else {
+                NpzWriter::new(&p).unwrap()
+            };
+            w.add_f64("t_s", &[500], &x).unwrap();
+            w.finish().unwrap();
+            let bytes = std::fs::read(&p).unwrap();
+            let mut got = Vec::new();
+            visit_members(&bytes, &mut Vec::new(), |k, m| {
+                got.push((k.to_string(), m.to_vec()));
+                Ok(())
+            })
+            .unwrap();
+            members.push(got);
+            if !compressed {
+                // one payload byte changed: the stored member no longer matches its CRC-32
+                let mut bad = bytes.clone();
+                let at = bytes.windows(8).position(|w| w == x[250].to_le_bytes()).unwrap();
+                bad[at] ^= 1;
+                let e = visit_members(&bad, &mut Vec::new(), |_, _| Ok(())).unwrap_err();
+                assert!(e.contains("t_s.npy") && e.contains("CRC-32"), "{e}");
+            }
+        }
+        assert_eq!(members[0], members[1]);
+        assert_eq!(members[0][0].0, "t_s");
+        assert_eq!(npy::parse(&members[0][0].1).unwrap().into_f64().unwrap(), x);
     }
 
     #[test]

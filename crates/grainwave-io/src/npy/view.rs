@@ -50,6 +50,30 @@ impl NpyView<'_> {
         } else {
             (index * sc, sr, rows)
         };
+        self.decode_into(first, stride, count, scale, out)
+    }
+
+    /// Appends the elements of a 1-D numeric array to `out`, each converted to f64 and
+    /// multiplied by `scale`. `None` for other ranks or strings.
+    pub fn values_into(&self, scale: f64, out: &mut Vec<f64>) -> Option<()> {
+        let [n] = self.header.shape[..] else {
+            return None;
+        };
+        if !self.is_numeric() {
+            return None;
+        }
+        self.decode_into(0, 1, n, scale, out)
+    }
+
+    /// Appends `count` elements, every `stride`-th from flat position `first`, as f64 × `scale`.
+    fn decode_into(
+        &self,
+        first: usize,
+        stride: usize,
+        count: usize,
+        scale: f64,
+        out: &mut Vec<f64>,
+    ) -> Option<()> {
         let dt = &self.header.dtype;
         let p = self.payload;
         out.reserve(count);
@@ -164,5 +188,17 @@ mod tests {
         // truncated data is refused with the same message as parse
         let cut = &bytes[..bytes.len() - 8];
         assert!(parse_view(cut).unwrap_err().contains("truncated"));
+    }
+
+    #[test]
+    fn values_of_a_1d_array_equal_the_decoded_array() {
+        let v: Vec<f64> = (0..7).map(|k| k as f64 * 0.25 - 1.0).collect();
+        let bytes = super::super::slice_to_bytes(&[7], &v).unwrap();
+        let mut out = vec![9.0];
+        parse_view(&bytes).unwrap().values_into(2.0, &mut out).unwrap();
+        assert_eq!(out[0], 9.0);
+        assert_eq!(&out[1..], &v.iter().map(|x| x * 2.0).collect::<Vec<_>>()[..]);
+        let two = super::super::slice_to_bytes(&[1, 7], &v).unwrap();
+        assert!(parse_view(&two).unwrap().values_into(1.0, &mut out).is_none());
     }
 }

@@ -9,12 +9,13 @@
 //!   unit. A 1-D `.npy` has no time axis and is refused.
 use crate::error::{Result, SignalError};
 use crate::record::SensorRecord;
+use grainwave_io::npy::NpyArray;
 use std::collections::BTreeMap;
 use std::path::Path;
 
 /// Reads an `.npz`.
 pub fn read_npz(path: &Path, bytes: &[u8], default_unit: &str) -> Result<SensorRecord> {
-    let m = grainwave_io::npz::read_bytes(bytes).map_err(|e| SignalError::file(path, None, e))?;
+    let m = npz_arrays(bytes).map_err(|e| SignalError::file(path, None, e))?;
     if m.contains_key("channel_names") {
         return SensorRecord::from_npz_arrays(path, m);
     }
@@ -36,6 +37,37 @@ pub fn read_npz(path: &Path, bytes: &[u8], default_unit: &str) -> Result<SensorR
         ),
         "a sensor record NPZ holds channel_names, units, t_s, channel_0.., dt_s, n_pretrigger (docs/formats.md)",
     ))
+}
+
+/// The arrays of an `.npz`: the samples of a sensor record (`t_s`, `channel_K`: 1-D numeric)
+/// decoded from the archive's bytes straight into this thread's reused vectors
+/// ([`super::pool`]), every other member decoded as it is.
+fn npz_arrays(bytes: &[u8]) -> std::result::Result<BTreeMap<String, NpyArray>, String> {
+    let mut out = BTreeMap::new();
+    super::pool::with_scratch(|scratch| {
+        grainwave_io::npz::visit_members(bytes, scratch, |key, member| {
+            let samples = key == "t_s"
+                || key
+                    .strip_prefix("channel_")
+                    .is_some_and(|k| !k.is_empty() && k.bytes().all(|b| b.is_ascii_digit()));
+            if samples
+                && let Ok(view) = grainwave_io::npy::parse_view(member)
+                && let [n] = view.shape()[..]
+            {
+                let mut v = super::pool::vec(n);
+                if view.values_into(1.0, &mut v).is_some()
+                    && let Some(a) = NpyArray::from_f64(&[n], v)
+                {
+                    out.insert(key.to_string(), a);
+                    return Ok(());
+                }
+            }
+            let a = grainwave_io::npy::parse(member).map_err(|m| format!("member `{key}`: {m}"))?;
+            out.insert(key.to_string(), a);
+            Ok(())
+        })
+    })?;
+    Ok(out)
 }
 
 /// Reads an `.npy` holding time and channels (decoded straight from the file's bytes into

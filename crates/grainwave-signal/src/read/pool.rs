@@ -18,6 +18,18 @@ const KEEP_BYTES: usize = 256 << 20;
 thread_local! {
     static BYTES: RefCell<Vec<u8>> = const { RefCell::new(Vec::new()) };
     static VECS: RefCell<Vec<Vec<f64>>> = const { RefCell::new(Vec::new()) };
+    static SCRATCH: RefCell<Vec<u8>> = const { RefCell::new(Vec::new()) };
+}
+
+/// Runs `f` with this thread's scratch byte buffer (an NPZ member inflated from a compressed
+/// archive).
+pub fn with_scratch<T>(f: impl FnOnce(&mut Vec<u8>) -> T) -> T {
+    let mut buf = SCRATCH.with(|b| std::mem::take(&mut *b.borrow_mut()));
+    let out = f(&mut buf);
+    if buf.capacity() <= KEEP_BYTES {
+        SCRATCH.with(|b| *b.borrow_mut() = buf);
+    }
+    out
 }
 
 /// Runs `f` on the bytes of `path`, read into this thread's buffer.
