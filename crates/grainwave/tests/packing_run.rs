@@ -293,3 +293,39 @@ fn the_damping_rule_reaches_the_engine() {
     assert!(text(&o).contains("contact.damping_rule"), "{}", text(&o));
     assert!(!out.exists());
 }
+
+#[test]
+fn threads_flag_sizes_the_run_and_the_summary_says_how_many_ran() {
+    let d = tempfile::tempdir().unwrap();
+    for n in ["1", "2"] {
+        let out = d.path().join(format!("t{n}"));
+        let o = run(&[
+            "run",
+            example("drop_on_disks.toml").to_str().unwrap(),
+            "--threads",
+            n,
+            "--set",
+            "output.vtk=false",
+            "--set",
+            "output.plots=false",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", text(&o));
+        assert!(text(&o).contains(&format!("on {n} thread")), "{}", text(&o));
+        let s: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+        assert_eq!(s["threads"].as_u64(), Some(n.parse().unwrap()));
+    }
+    let o = run(&[
+        "run",
+        example("drop_on_disks.toml").to_str().unwrap(),
+        "--threads",
+        "0",
+    ]);
+    assert!(
+        !o.status.success() && text(&o).contains("--threads"),
+        "{}",
+        text(&o)
+    );
+}

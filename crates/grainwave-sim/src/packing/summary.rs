@@ -59,6 +59,8 @@ pub struct PackingSummary {
     pub wall_seconds: f64,
     /// particles × steps / wall seconds
     pub particle_steps_per_second: f64,
+    /// threads the run's loops ran on (`--threads N`, default all cores)
+    pub threads: usize,
     /// random seed
     pub seed: u64,
     /// integrator
@@ -173,6 +175,7 @@ pub fn build<const D: usize>(o: &Outcome<D>) -> PackingSummary {
         } else {
             0.0
         },
+        threads: rayon::current_num_threads(),
         seed: plan.loaded.scenario.simulation.seed,
         integrator: plan.integrator.name(),
         contact_model: c.model.name().to_string(),

@@ -146,6 +146,17 @@ pub fn poisson_ratio(s: &str) -> Result<f64, String> {
     float(s, "a Poisson ratio with -1 < ν < 0.5", |v| v > -1.0 && v < 0.5)
 }
 
+/// Sizes the process's thread pool (`--threads N`; `None`: all cores) before any work.
+pub fn use_threads(threads: Option<usize>) -> miette::Result<()> {
+    if let Some(n) = threads {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+            .map_err(|e| miette::miette!("--threads {n}: cannot start the threads: {e}"))?;
+    }
+    Ok(())
+}
+
 /// An integer ≥ 1.
 pub fn count(s: &str) -> Result<usize, String> {
     const R: &str = "an integer ≥ 1";

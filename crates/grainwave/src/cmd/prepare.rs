@@ -36,10 +36,14 @@ pub struct Args {
     /// no progress or summary on the console
     #[arg(long, short)]
     pub quiet: bool,
+    /// threads (default: all cores); the summary says how many ran
+    #[arg(long, value_parser = crate::cmd::flags::count)]
+    pub threads: Option<usize>,
 }
 
 /// Runs the command.
 pub fn run(args: Args) -> miette::Result<()> {
+    crate::cmd::flags::use_threads(args.threads)?;
     let loaded = scenario::load(&args.scenario, &args.sets)?;
     for n in &loaded.notes {
         eprintln!("note: {n}");

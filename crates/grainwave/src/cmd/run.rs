@@ -32,6 +32,9 @@ pub struct Args {
     /// no progress bar or summary on the console
     #[arg(long, short)]
     pub quiet: bool,
+    /// threads (default: all cores); the summary says how many ran
+    #[arg(long, value_parser = crate::cmd::flags::count)]
+    pub threads: Option<usize>,
     /// 2-D/3-D: write checkpoint.npz into the run folder every STEPS steps (`5000`) or
     /// simulated seconds (`2e-3s`, `2ms`), and at the end
     #[arg(long, value_name = "STEPS|SECONDS")]
@@ -52,6 +55,7 @@ fn default_out(path: &std::path::Path) -> PathBuf {
 
 /// Runs the command.
 pub fn run(args: Args) -> miette::Result<()> {
+    crate::cmd::flags::use_threads(args.threads)?;
     let loaded = scenario::load(&args.scenario, &args.sets)?;
     for n in &loaded.notes {
         eprintln!("note: {n}");
@@ -174,13 +178,15 @@ fn run_packing<const D: usize>(
     if !args.quiet {
         println!("grainwave run: {}", summary.description);
         println!(
-            "  {} steps of {:.4e} s{} = {:.4e} s simulated in {:.3} s ({:.1} M particle-steps/s)",
+            "  {} steps of {:.4e} s{} = {:.4e} s simulated in {:.3} s ({:.1} M particle-steps/s on {} thread{})",
             summary.steps,
             summary.timestep_s,
             if summary.timestep_auto { " (auto)" } else { "" },
             summary.duration_s,
             summary.wall_seconds,
-            summary.particle_steps_per_second / 1e6
+            summary.particle_steps_per_second / 1e6,
+            summary.threads,
+            if summary.threads == 1 { "" } else { "s" }
         );
         println!(
             "  energy: max relative drift {:.2e}, dissipated {:.4e} J, work in {:.4e} J",
