@@ -89,6 +89,35 @@ pub(crate) fn axis_strings(axes: &Bound<'_, PyAny>) -> PyResult<Vec<String>> {
         .collect()
 }
 
+/// The scenario's own overrides and the single-valued keys of `axes` (fixed for every
+/// variant), and the swept axes (two or more values); at least one must be swept.
+pub(crate) fn fixed_and_axes(
+    scenario: &PyScenario,
+    axes: &Bound<'_, PyAny>,
+) -> PyResult<(Vec<String>, Vec<Axis>)> {
+    let mut fixed = scenario.set_list();
+    let mut parsed: Vec<Axis> = Vec::new();
+    for raw in axis_strings(axes)? {
+        let a = sweep::parse_axis(&raw).map_err(|e| {
+            errors::value(format!(
+                "{}\nhelp: e.g. {{\"striker.velocity\": [0.01, 0.1, 1]}} or {{\"chain.gap\": \"lin:0:1e-3:5\"}}",
+                e.replace("--set ", "")
+            ))
+        })?;
+        if a.values.len() == 1 {
+            fixed.push(format!("{}={}", a.key, a.values[0]));
+        } else {
+            parsed.push(a);
+        }
+    }
+    if parsed.is_empty() {
+        return Err(errors::value(
+            "no swept key: give at least one key with two or more values, e.g. {\"striker.velocity\": [0.1, 1]}",
+        ));
+    }
+    Ok((fixed, parsed))
+}
+
 fn run_variant(
     name: &str,
     text: &str,
@@ -166,26 +195,7 @@ pub fn sweep_rows<'py>(
     {
         return Err(errors::io(grainwave_io::IoError::Exists { path: o.clone() }));
     }
-    let mut fixed = scenario.set_list();
-    let mut parsed: Vec<Axis> = Vec::new();
-    for raw in axis_strings(axes)? {
-        let a = sweep::parse_axis(&raw).map_err(|e| {
-            errors::value(format!(
-                "{}\nhelp: e.g. {{\"striker.velocity\": [0.01, 0.1, 1]}} or {{\"chain.gap\": \"lin:0:1e-3:5\"}}",
-                e.replace("--set ", "")
-            ))
-        })?;
-        if a.values.len() == 1 {
-            fixed.push(format!("{}={}", a.key, a.values[0]));
-        } else {
-            parsed.push(a);
-        }
-    }
-    if parsed.is_empty() {
-        return Err(errors::value(
-            "no swept key: give at least one key with two or more values, e.g. {\"striker.velocity\": [0.1, 1]}",
-        ));
-    }
+    let (fixed, parsed) = fixed_and_axes(scenario, axes)?;
     let (name, text) = scenario.source();
     let (name, text) = (name.to_string(), text.to_string());
     let base = guard(|| scenario::load_str(&name, &text, &fixed).map_err(errors::scenario))?;

@@ -3,9 +3,8 @@
 //! and collect the finished variants into the files and rows of a local sweep.
 use crate::errors;
 use crate::scenario::PyScenario;
-use crate::sweep::{axis_strings, set_value};
+use crate::sweep::{fixed_and_axes, set_value};
 use grainwave_sim::sweep::cluster::{self, Manifest, Outcome, PlotRecord, SlurmOptions, Submitted};
-use grainwave_sim::sweep::{self, Axis};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use std::path::{Path, PathBuf};
@@ -85,21 +84,7 @@ pub fn slurm_sweep_write<'py>(
         cluster::slurm::check_time(t).map_err(|m| errors::value(m.replace("--time", "time=")))?;
     }
     let out = fspath(py, out)?;
-    let mut fixed = scenario.set_list();
-    let mut parsed: Vec<Axis> = Vec::new();
-    for raw in axis_strings(axes)? {
-        let a = sweep::parse_axis(&raw).map_err(|e| errors::value(e.replace("--set ", "")))?;
-        if a.values.len() == 1 {
-            fixed.push(format!("{}={}", a.key, a.values[0]));
-        } else {
-            parsed.push(a);
-        }
-    }
-    if parsed.is_empty() {
-        return Err(errors::value(
-            "no swept key: give at least one key with two or more values, e.g. {\"striker.velocity\": [0.1, 1]}",
-        ));
-    }
+    let (fixed, parsed) = fixed_and_axes(scenario, axes)?;
     let (name, text) = scenario.source();
     let base = grainwave_sim::scenario::load_str(name, text, &fixed).map_err(errors::scenario)?;
     if let Some(e) = &checkpoint_every {

@@ -61,7 +61,9 @@ pub fn run(args: Args) -> miette::Result<()> {
     if let Some(action) = args.action {
         return cluster::run_action(action);
     }
-    let scenario = args.scenario.clone().expect("clap requires the scenario");
+    let Some(scenario) = args.scenario.clone() else {
+        miette::bail!("give a scenario file (or, with --variant, a sweep folder)");
+    };
     if let Some(which) = &args.cluster.variant {
         if !args.sets.is_empty() || args.cluster.slurm || args.out.is_some() {
             miette::bail!(
@@ -187,23 +189,21 @@ fn run_local(
 
 /// The console table of a sweep's rows.
 fn print_rows(rows: &[sweep::Row]) {
-    {
-        for r in rows {
-            let v = r.number("wave.speed_m_per_s");
-            match (&r.error, v) {
-                (Some(e), _) => println!(
-                    "  {:>4}  {:<40}  {}: {}",
-                    r.index,
-                    r.sets.join(" "),
-                    r.status.to_uppercase(),
-                    e.lines().next().unwrap_or("")
-                ),
-                (None, Some(v)) => println!("  {:>4}  {:<40}  V = {v:.5} m/s", r.index, r.sets.join(" ")),
-                (None, None) if r.summary.is_none() => {
-                    println!("  {:>4}  {:<40}  {}", r.index, r.sets.join(" "), r.status)
-                }
-                (None, None) => println!("  {:>4}  {:<40}  no front", r.index, r.sets.join(" ")),
+    for r in rows {
+        let v = r.number("wave.speed_m_per_s");
+        match (&r.error, v) {
+            (Some(e), _) => println!(
+                "  {:>4}  {:<40}  {}: {}",
+                r.index,
+                r.sets.join(" "),
+                r.status.to_uppercase(),
+                e.lines().next().unwrap_or("")
+            ),
+            (None, Some(v)) => println!("  {:>4}  {:<40}  V = {v:.5} m/s", r.index, r.sets.join(" ")),
+            (None, None) if r.summary.is_none() => {
+                println!("  {:>4}  {:<40}  {}", r.index, r.sets.join(" "), r.status)
             }
+            (None, None) => println!("  {:>4}  {:<40}  no front", r.index, r.sets.join(" ")),
         }
     }
 }
