@@ -426,7 +426,7 @@ impl PyRun {
     /// Energies at the sample times: `t_s`, `kinetic_j`, `elastic_j`, `work_in_j` (by moving
     /// walls), `dissipated_j` (and for 2-D/3-D `gravity_j`, the particles' potential
     /// −Σ m g·r; `wall_j`, the free walls' kinetic and potential energy; `total_j`, the sum
-    /// of all four) [J].
+    /// of all four; `rotational_j`, the rotational part of `kinetic_j`, ½ Σ I ω²) [J].
     #[getter]
     fn energy<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
@@ -504,6 +504,7 @@ impl PyRun {
 fn packing_energy(py: Python<'_>, e: &packing::EnergySeries, d: &Bound<'_, PyDict>) -> PyResult<()> {
     d.set_item("t_s", arr1(py, e.time_s.clone()))?;
     d.set_item("kinetic_j", arr1(py, e.kinetic_j.clone()))?;
+    d.set_item("rotational_j", arr1(py, e.rotational_j.clone()))?;
     d.set_item("elastic_j", arr1(py, e.elastic_j.clone()))?;
     d.set_item("gravity_j", arr1(py, e.gravity_j.clone()))?;
     d.set_item("wall_j", arr1(py, e.wall_j.clone()))?;

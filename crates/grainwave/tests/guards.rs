@@ -152,7 +152,8 @@ fn energy_csv_shows_the_gravity_and_free_wall_terms_of_its_total() {
             "wall_j",
             "total_j",
             "work_in_j",
-            "dissipated_j"
+            "dissipated_j",
+            "rotational_j"
         ]
     );
     let mut rows = 0;

@@ -329,3 +329,57 @@ fn threads_flag_sizes_the_run_and_the_summary_says_how_many_ran() {
         text(&o)
     );
 }
+
+/// energy.csv's `rotational_j` is ½ Σ I ω² of the state: checked at the end of a frictional 2-D
+/// drop against the final state file (ω_z and r of each disk, I = ½ m r² with m = ρ π r² L
+/// for the example's disks of length L).
+#[test]
+fn energy_csv_rotational_column_is_the_states_half_i_omega_squared() {
+    let d = tempfile::tempdir().unwrap();
+    let out = d.path().join("drop");
+    let o = run(&[
+        "run",
+        example("drop_on_disks.toml").to_str().unwrap(),
+        "--set",
+        "output.vtk=false",
+        "--set",
+        "output.plots=false",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let energy = std::fs::read_to_string(out.join("energy.csv")).unwrap();
+    let header: Vec<&str> = energy.lines().next().unwrap().split(',').collect();
+    let (ik, ir) = (
+        header.iter().position(|h| *h == "kinetic_j").unwrap(),
+        header.iter().position(|h| *h == "rotational_j").unwrap(),
+    );
+    let rows: Vec<Vec<f64>> = energy
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|c| c.parse().unwrap_or(0.0)).collect())
+        .collect();
+    assert!(rows.iter().all(|r| r[ir] >= 0.0 && r[ir] <= r[ik]));
+    assert!(rows.iter().any(|r| r[ir] > 0.0), "friction turns no disk");
+    // ½ Σ I ω² from the final state (density 1050 kg/m³, disk length 6 mm in the example)
+    let state = std::fs::read_to_string(out.join("state_final.csv")).unwrap();
+    let mut lines = state.lines().filter(|l| !l.starts_with('#'));
+    let cols: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let (c_r, c_wz) = (
+        cols.iter().position(|h| *h == "r").unwrap(),
+        cols.iter().position(|h| *h == "wz").unwrap(),
+    );
+    let e_rot: f64 = lines
+        .map(|l| {
+            let v: Vec<&str> = l.split(',').collect();
+            let (r, w): (f64, f64) = (v[c_r].parse().unwrap(), v[c_wz].parse().unwrap());
+            let m = 1050.0 * std::f64::consts::PI * r * r * 6e-3;
+            0.5 * (0.5 * m * r * r) * w * w
+        })
+        .sum();
+    let last = rows.last().unwrap()[ir];
+    assert!(
+        (last - e_rot).abs() <= 1e-9 * e_rot.max(1e-300),
+        "energy.csv {last} vs state {e_rot}"
+    );
+}

@@ -195,8 +195,10 @@ pub fn plan<const D: usize>(loaded: &Loaded, opts: &Options) -> Result<Plan<D>, 
 pub struct EnergySeries {
     /// sample times [s]
     pub time_s: Vec<f64>,
-    /// kinetic energy
+    /// kinetic energy, translational and rotational
     pub kinetic_j: Vec<f64>,
+    /// the rotational part of `kinetic_j`: ½ Σ I ω² (0 without friction)
+    pub rotational_j: Vec<f64>,
     /// elastic energy
     pub elastic_j: Vec<f64>,
     /// gravitational potential energy of the particles, −Σ m g·r (0 when g varies in
@@ -216,6 +218,7 @@ impl EnergySeries {
     fn sample<const D: usize>(&mut self, sys: &System<D>) {
         self.time_s.push(sys.time);
         self.kinetic_j.push(sys.kinetic_energy());
+        self.rotational_j.push(sys.particles.rotational_energy());
         self.elastic_j.push(sys.elastic_energy());
         self.gravity_j.push(sys.gravity_energy());
         self.wall_j.push(sys.wall_energy());

@@ -196,12 +196,12 @@ pub fn write<const D: usize>(
     atomic::write_with(&f("energy.csv"), |w| {
         writeln!(
             w,
-            "time_s,kinetic_j,elastic_j,gravity_j,wall_j,total_j,work_in_j,dissipated_j"
+            "time_s,kinetic_j,elastic_j,gravity_j,wall_j,total_j,work_in_j,dissipated_j,rotational_j"
         )?;
         for k in 0..e.time_s.len() {
             writeln!(
                 w,
-                "{},{},{},{},{},{},{},{}",
+                "{},{},{},{},{},{},{},{},{}",
                 num(e.time_s[k]),
                 num(e.kinetic_j[k]),
                 num(e.elastic_j[k]),
@@ -209,7 +209,8 @@ pub fn write<const D: usize>(
                 num(e.wall_j[k]),
                 num(e.total_j[k]),
                 num(e.work_in_j[k]),
-                num(e.dissipated_j[k])
+                num(e.dissipated_j[k]),
+                num(e.rotational_j[k])
             )?;
         }
         Ok(())
