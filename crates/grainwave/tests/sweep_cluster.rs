@@ -203,6 +203,22 @@ fn a_failed_variant_is_a_row_and_reruns_alone_once_fixed() {
         .unwrap();
     assert_eq!(before, after);
     assert!(!cl.join("runs/0001/failure.txt").exists());
+    // a state file gone after the sweep was written: the variant fails with its error, the
+    // folder is not broken
+    let again = d.path().join("again");
+    ok(&[
+        "sweep",
+        &scen,
+        "--set",
+        set,
+        "--slurm",
+        "--out",
+        again.to_str().unwrap(),
+    ]);
+    std::fs::remove_file(d.path().join("later.csv")).unwrap();
+    let out = refused(&["sweep", "--variant", "1", again.to_str().unwrap()]);
+    assert!(out.contains("FAILED") && out.contains("later.csv"), "{out}");
+    assert_eq!(states(&again)[1], "failed");
 }
 
 #[test]

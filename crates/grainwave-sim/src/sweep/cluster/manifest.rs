@@ -169,6 +169,18 @@ impl Manifest {
     /// the scenario the manifest recorded for it.
     pub fn load_variant(&self, file: &Path, v: &Variant) -> Result<scenario::Loaded, RunError> {
         let loaded = scenario::load_str(&self.scenario.path, &self.scenario.text, &self.all_sets(v))?;
+        self.check_resolved(file, v, &loaded)?;
+        Ok(loaded)
+    }
+
+    /// Checks that `loaded` (variant `v` loaded now) is the scenario the manifest recorded
+    /// for it; a difference means the manifest was edited.
+    pub fn check_resolved(
+        &self,
+        file: &Path,
+        v: &Variant,
+        loaded: &scenario::Loaded,
+    ) -> Result<(), RunError> {
         if v.resolved.as_deref() != Some(loaded.scenario.to_toml().as_str()) {
             return Err(bad(
                 file,
@@ -179,7 +191,7 @@ impl Manifest {
                 REWRITE,
             ));
         }
-        Ok(loaded)
+        Ok(())
     }
 
     /// Why `other` (a sweep about to be written into the folder holding `self`) is a

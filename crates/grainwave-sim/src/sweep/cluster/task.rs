@@ -97,20 +97,19 @@ pub fn run_variant(dir: &Path, k: usize) -> Result<Outcome, RunError> {
     // a failed variant's folder (failure.txt) is replaced by the rerun
     let out = OutDir::create(&target, target.join("failure.txt").is_file())?;
     let checkpoint = dir.join(CHECKPOINTS_DIR).join(format!("{name}.npz"));
-    let result = match &v.error {
-        // resolved again: the sets may name a file that exists now (a state file prepared
-        // since), so that `--resubmit-failed` after the fix runs it
-        Some(_) => crate::scenario::load_str(
-            &manifest.scenario.path,
-            &manifest.scenario.text,
-            &manifest.all_sets(v),
-        )
-        .map_err(|e| RunError::from(e).to_string())
-        .and_then(|loaded| {
-            run_loaded(&manifest, &loaded, out.path(), &checkpoint).map_err(|e| e.to_string())
-        }),
-        None => {
-            let loaded = manifest.load_variant(&file, v)?;
+    // resolved again when it runs: the sets may name a file that exists now (a state file
+    // prepared since: `--resubmit-failed` after the fix runs it) or no longer (a failed
+    // variant, not a broken folder)
+    let result = match crate::scenario::load_str(
+        &manifest.scenario.path,
+        &manifest.scenario.text,
+        &manifest.all_sets(v),
+    ) {
+        Err(e) => Err(RunError::from(e).to_string()),
+        Ok(loaded) => {
+            if v.error.is_none() {
+                manifest.check_resolved(&file, v, &loaded)?;
+            }
             run_loaded(&manifest, &loaded, out.path(), &checkpoint).map_err(|e| e.to_string())
         }
     };
