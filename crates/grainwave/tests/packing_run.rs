@@ -204,32 +204,34 @@ plots = false
     }
 }
 
+/// Runs the 2-D drop example with one contact key set into `dir/<value>`, checks that the
+/// resolved scenario keeps the key, and returns the summary.
+fn drop_with_contact(dir: &Path, key: &str, value: &str) -> Value {
+    let out = dir.join(value);
+    let ex = example("drop_on_disks.toml");
+    let set = format!("contact.{key}={value}");
+    let o = run(&[
+        "run",
+        ex.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "-q",
+        "--set",
+        &set,
+    ]);
+    assert!(o.status.success(), "{}", text(&o));
+    let resolved = std::fs::read_to_string(out.join("scenario.resolved.toml")).unwrap();
+    assert!(resolved.contains(&format!("{key} = \"{value}\"")), "{resolved}");
+    serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap()
+}
+
 /// `contact.velocity_arm = "radius"` (LAMMPS's lever arm) changes a frictional run, a little,
 /// and is kept in the resolved scenario.
 #[test]
 fn the_velocity_arm_reaches_the_engine() {
     let tmp = tempfile::tempdir().unwrap();
     let final_j = |arm: &str| {
-        let out = tmp.path().join(arm);
-        let ex = example("drop_on_disks.toml");
-        let set = format!("contact.velocity_arm={arm}");
-        let o = run(&[
-            "run",
-            ex.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "-q",
-            "--set",
-            &set,
-        ]);
-        assert!(o.status.success(), "{}", text(&o));
-        let resolved = std::fs::read_to_string(out.join("scenario.resolved.toml")).unwrap();
-        assert!(
-            resolved.contains(&format!("velocity_arm = \"{arm}\"")),
-            "{resolved}"
-        );
-        let s: Value =
-            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+        let s = drop_with_contact(tmp.path(), "velocity_arm", arm);
         s["energy"]["final_j"].as_f64().unwrap()
     };
     let (a, b) = (final_j("contact_point"), final_j("radius"));
@@ -247,26 +249,7 @@ fn the_velocity_arm_reaches_the_engine() {
 fn the_damping_rule_reaches_the_engine() {
     let tmp = tempfile::tempdir().unwrap();
     let final_j = |rule: &str| {
-        let out = tmp.path().join(rule);
-        let ex = example("drop_on_disks.toml");
-        let set = format!("contact.damping_rule={rule}");
-        let o = run(&[
-            "run",
-            ex.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "-q",
-            "--set",
-            &set,
-        ]);
-        assert!(o.status.success(), "{}", text(&o));
-        let resolved = std::fs::read_to_string(out.join("scenario.resolved.toml")).unwrap();
-        assert!(
-            resolved.contains(&format!("damping_rule = \"{rule}\"")),
-            "{resolved}"
-        );
-        let s: Value =
-            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+        let s = drop_with_contact(tmp.path(), "damping_rule", rule);
         (
             s["energy"]["final_j"].as_f64().unwrap(),
             s["energy"]["dissipated_j"].as_f64().unwrap(),

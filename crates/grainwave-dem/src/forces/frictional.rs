@@ -205,6 +205,27 @@ pub(super) fn step_dissipation<const D: usize>(
     -0.5 * dt * w - (u_new - u_old)
 }
 
+/// The normal force of a contact and its dashpot coefficient γ·s(δ): without damping the
+/// elastic force; with it F = max(F_el + γ s(δ) δ̇, 0), δ̇ = −v_rel·n̂ (a dashpot never
+/// pulls). The coefficient is the tangential dashpot's too. One rule for pairs and walls.
+#[inline(always)]
+pub(super) fn damped_normal<const D: usize, L: LawKernel, const DAMP: bool>(
+    law: &L,
+    kind: u8,
+    fel: f64,
+    damp: f64,
+    delta: f64,
+    v_rel: &[f64; D],
+    nn: &[f64; D],
+) -> (f64, f64) {
+    if !DAMP {
+        return (fel, 0.0);
+    }
+    let gamma = damp * law.damping_scale(kind, delta);
+    let ddot = -(0..D).map(|c| v_rel[c] * nn[c]).sum::<f64>();
+    ((fel + gamma * ddot).max(0.0), gamma)
+}
+
 /// Elastic energy of a stored tangential force [J] (released when the contact opens).
 #[inline(always)]
 pub(super) fn stored_energy<const D: usize, L: LawKernel>(
@@ -319,12 +340,8 @@ pub fn wall_forces_frictional<const D: usize, L: LawKernel, const DAMP: bool, co
                     std::array::from_fn(|c| vel[c][i] - vw[c] - wxn[c])
                 }
             };
-            let mut fnt = fel;
             let damp = if DAMP { list.damp[q] } else { 0.0 };
-            if DAMP {
-                let ddot = -(0..D).map(|c| v_rel[c] * nn[c]).sum::<f64>();
-                fnt = (fel + damp * law.damping_scale(kind, delta) * ddot).max(0.0);
-            }
+            let (fnt, gamma) = damped_normal::<D, L, DAMP>(law, kind, fel, damp, delta, &v_rel, &nn);
             let g_old = h.g[q];
             let (ftan, ut, ut_old) = tangential(
                 law,
@@ -336,7 +353,7 @@ pub fn wall_forces_frictional<const D: usize, L: LawKernel, const DAMP: bool, co
                 list.kt.get(q).copied().unwrap_or(0.0),
                 delta,
                 fnt,
-                damp * law.damping_scale(kind, delta),
+                gamma,
                 fr,
             );
             let g_new: [f64; D] = std::array::from_fn(|c| ftan[c] + (fnt - fel) * nn[c]);

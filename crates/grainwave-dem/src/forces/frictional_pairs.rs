@@ -21,8 +21,8 @@
 //!
 //! The buffer and its maps: [`super::frictional_buffer`].
 use super::frictional::{
-    Friction, History, cross, omega_cross, omega_of, rolling_torque, step_dissipation, stored_energy,
-    tangential,
+    Friction, History, cross, damped_normal, omega_cross, omega_of, rolling_torque, step_dissipation,
+    stored_energy, tangential,
 };
 use super::frictional_buffer::{DIRECT, FrictionWorkspace, PairOut, Sums, gather};
 use super::{ContactRecord, ForceTotals};
@@ -138,13 +138,8 @@ fn pair_contact<const D: usize, L: LawKernel, const DAMP: bool>(
             std::array::from_fn(|c| vel[c][i] - vel[c][j] - wxn[c])
         }
     };
-    let mut fnt = fel;
     let damp = if DAMP { list.damp[q] } else { 0.0 };
-    if DAMP {
-        let ddot = -(0..D).map(|c| v_rel[c] * nn[c]).sum::<f64>();
-        fnt = (fel + damp * law.damping_scale(kind, delta) * ddot).max(0.0);
-    }
-    let damp_t = damp * law.damping_scale(kind, delta);
+    let (fnt, damp_t) = damped_normal::<D, L, DAMP>(law, kind, fel, damp, delta, &v_rel, &nn);
     let g_old = s.g[k];
     let (ftan, ut, ut_old) = tangential(
         law,
