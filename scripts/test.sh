@@ -16,7 +16,9 @@
 # Without python3 the Python part is skipped with a warning, unless GRAINWAVE_REQUIRE_PYTHON=1
 # (CI), where it is an error. A failing pip install always fails the script. Likewise the
 # Slurm part (scripts/slurm-test.sh: root, Debian's slurm-wlm and munge) is skipped with a
-# warning without them, unless GRAINWAVE_REQUIRE_SLURM=1 (CI installs them).
+# warning without them, unless GRAINWAVE_REQUIRE_SLURM=1 (CI installs them). The dashboard's
+# browser tests (crates/grainwave/tests/dashboard_browser.rs: Debian's chromium, headless)
+# pass with a warning here without chromium, unless GRAINWAVE_REQUIRE_BROWSER=1 (CI).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -46,6 +48,13 @@ fi
 
 if [ "$what" != --python ]; then
   echo "== cargo test --workspace --locked --release"
+  if ! command -v chromium >/dev/null 2>&1 && [ -z "${GRAINWAVE_CHROMIUM:-}" ]; then
+    if [ "${GRAINWAVE_REQUIRE_BROWSER:-0}" = 1 ]; then
+      echo "error: chromium not found and GRAINWAVE_REQUIRE_BROWSER=1 (apt-get install -y chromium)" >&2
+      exit 1
+    fi
+    echo "warning: no chromium: the dashboard's browser tests will NOT run (apt-get install -y chromium)" >&2
+  fi
   cargo test --workspace --locked --release
   # files over ~600 lines and functions over ~150 need their reason in docs/developing.md
   if command -v python3 >/dev/null 2>&1; then

@@ -62,7 +62,7 @@ def run(source, set=None, **kwargs) -> Run:
     """Loads ``source`` (a path, a dict or a :class:`Scenario`), applies the overrides
     ``set`` (a dict ``{key: value}`` or ``"KEY=VALUE"`` strings, validated together) and
     runs it; ``kwargs`` go to :meth:`Scenario.run`
-    (``progress``, ``out``, ``overwrite``, ``force``)."""
+    (``progress``, ``out``, ``overwrite``, ``force``, ``serve``)."""
     if isinstance(source, Scenario):
         sc = source.copy()
         if set is not None:

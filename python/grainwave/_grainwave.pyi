@@ -67,7 +67,7 @@ class Scenario:
     def __getitem__(self, key: str) -> Any: ...
     def plan(self, force: bool = False) -> dict[str, Any]:
         """Time step [s], steps, duration [s], sampling, window, warnings, without running."""
-    def run(self, progress: Progress = None, out: PathLike | None = None, overwrite: bool = False, force: bool = False) -> Run:
+    def run(self, progress: Progress = None, out: PathLike | None = None, overwrite: bool = False, force: bool = False, serve: str | None = None) -> Run:
         """Simulates without the GIL; Ctrl-C raises KeyboardInterrupt and writes nothing."""
 
 class Run:

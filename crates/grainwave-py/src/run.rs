@@ -35,24 +35,67 @@ pub struct PyRun {
     path: Option<PathBuf>,
 }
 
+/// How [`execute`] runs: the progress callback, the run folder, the live page.
+pub struct Execute<'a, 'py> {
+    /// None, a bool or a callable `f(step, steps)`
+    pub progress: Option<&'a Bound<'py, PyAny>>,
+    /// the run folder to write
+    pub out: Option<PathBuf>,
+    /// replace it
+    pub overwrite: bool,
+    /// a loopback HOST:PORT for the live page (2-D/3-D)
+    pub serve: Option<String>,
+}
+
 /// Runs `loaded` (any dimension) with a reporter, without the GIL; writes `out` if given.
-pub fn execute(
-    py: Python<'_>,
-    loaded: Loaded,
-    opts: Options,
-    progress: Option<&Bound<'_, PyAny>>,
-    out: Option<PathBuf>,
-    overwrite: bool,
-) -> PyResult<PyRun> {
+pub fn execute(py: Python<'_>, loaded: Loaded, opts: Options, run: Execute<'_, '_>) -> PyResult<PyRun> {
+    let Execute {
+        progress,
+        out,
+        overwrite,
+        serve,
+    } = run;
+    if serve.is_some() && loaded.scenario.simulation.dimension == 1 {
+        return Err(pyo3::exceptions::PyValueError::new_err(
+            "serve= shows a 2-D/3-D run live; a chain (simulation.dimension = 1) runs in seconds",
+        ));
+    }
+    let dash = match &serve {
+        None => None,
+        Some(text) => {
+            let addr = grainwave_dashboard::parse_address(text, false)
+                .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
+            let d = grainwave_dashboard::Dashboard::start(addr, grainwave_dashboard::Page::Run)
+                .map_err(|e| pyo3::exceptions::PyOSError::new_err(e.to_string()))?;
+            eprintln!("dashboard: {}", d.url());
+            Some(d)
+        }
+    };
     let plan = guard(|| Plan::new(&loaded, &opts).map_err(errors::run))?;
     match plan {
         Plan::Chain(plan) => execute_chain(py, &loaded, *plan, progress, out, overwrite),
-        Plan::Packing2(plan) => execute_packing::<2>(py, &loaded, *plan, progress, out, overwrite, |o, s| {
-            Kind::P2(Box::new(o), Box::new(s))
-        }),
-        Plan::Packing3(plan) => execute_packing::<3>(py, &loaded, *plan, progress, out, overwrite, |o, s| {
-            Kind::P3(Box::new(o), Box::new(s))
-        }),
+        Plan::Packing2(plan) => {
+            execute_packing::<2>(py, &loaded, *plan, progress, (out, overwrite), dash, |o, s| {
+                Kind::P2(Box::new(o), Box::new(s))
+            })
+        }
+        Plan::Packing3(plan) => {
+            execute_packing::<3>(py, &loaded, *plan, progress, (out, overwrite), dash, |o, s| {
+                Kind::P3(Box::new(o), Box::new(s))
+            })
+        }
+    }
+}
+
+/// Hands a run's live events to the dashboard's hub.
+struct HubSink(std::sync::Arc<grainwave_dashboard::Hub>);
+
+impl packing::live::LiveSink for HubSink {
+    fn append(&mut self, kind: &str, data: serde_json::Value) {
+        self.0.append(kind, &data);
+    }
+    fn set(&mut self, kind: &str, data: serde_json::Value) {
+        self.0.set(kind, &data);
     }
 }
 
@@ -110,8 +153,8 @@ fn execute_packing<const D: usize>(
     loaded: &Loaded,
     plan: packing::Plan<D>,
     progress: Option<&Bound<'_, PyAny>>,
-    out: Option<PathBuf>,
-    overwrite: bool,
+    (out, overwrite): (Option<PathBuf>, bool),
+    dash: Option<grainwave_dashboard::Dashboard>,
     wrap: impl FnOnce(packing::Outcome<D>, PackingSummary) -> Kind,
 ) -> PyResult<PyRun> {
     let mut rep = Reporter::new(py, progress, plan.steps, "steps")?;
@@ -123,10 +166,29 @@ fn execute_packing<const D: usize>(
     // the experiment of `grainwave run`: sensors, front slabs, ParaView frames, force
     // network and every output file (streamed into the staging folder of `outdir`)
     let dir = outdir.as_ref().map(|d| d.path().to_path_buf());
+    let mut sink = dash.as_ref().map(|d| HubSink(d.hub()));
     let result = py.detach(|| {
-        catch(|| packing::experiment::run::<D>(loaded, &plan, dir.as_deref(), &mut |s, n| rep.tick(s, n)))
+        catch(|| {
+            packing::experiment::run_live::<D>(
+                loaded,
+                &plan,
+                dir.as_deref(),
+                &packing::experiment::Control::default(),
+                sink.as_mut().map(|s| s as &mut dyn packing::live::LiveSink),
+                &mut |s, n| rep.tick(s, n),
+            )
+        })
     });
     rep.finish();
+    let tell = |done: Result<(&PackingSummary, Option<&std::path::Path>), String>| {
+        if let Some(d) = &dash {
+            let (ev, files) = packing::live::done_event(done);
+            for (name, path) in files {
+                d.allow_download(&name, path);
+            }
+            d.hub().set("done", &ev);
+        }
+    };
     let (outcome, summary) = match result {
         Err(p) => {
             if let Some(d) = outdir {
@@ -135,15 +197,22 @@ fn execute_packing<const D: usize>(
                     loaded.name
                 ));
             }
+            tell(Err(format!("panicked: {p}")));
             return Err(panicked(p));
         }
-        Ok(Err(e)) => return Err(failed(e, &mut rep, outdir, &loaded.name)),
+        Ok(Err(e)) => {
+            tell(Err(e.to_string()));
+            return Err(failed(e, &mut rep, outdir, &loaded.name));
+        }
         Ok(Ok(r)) => r,
     };
     let path = match outdir {
         None => None,
         Some(d) => Some(d.commit().map_err(errors::io)?),
     };
+    tell(Ok((&summary, path.as_deref())));
+    // the pages are told `end` and keep what they show
+    drop(dash);
     Ok(PyRun {
         kind: wrap(outcome, summary),
         path,

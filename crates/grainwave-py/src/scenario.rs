@@ -312,7 +312,7 @@ impl PyScenario {
         Ok(d)
     }
 
-    /// run(progress=None, out=None, overwrite=False, force=False) -> Run
+    /// run(progress=None, out=None, overwrite=False, force=False, serve=None) -> Run
     ///
     /// Simulates the scenario, releasing the GIL. `progress`: None (a bar in a terminal,
     /// quiet in notebooks), True, False, or a callable `f(step, steps)` that may return
@@ -320,8 +320,11 @@ impl PyScenario {
     /// writes nothing. `out`: also write the run folder of `grainwave run` there (it
     /// appears whole; an unstable run writes `failure.txt` instead of a summary);
     /// `overwrite` replaces an existing folder. `force`: run even when the time step is
-    /// larger than a fifth of the contact time.
-    #[pyo3(signature = (progress = None, out = None, overwrite = false, force = false))]
+    /// larger than a fifth of the contact time. `serve`: a loopback `"HOST:PORT"`
+    /// (`"127.0.0.1:8051"`, port 0 for a free one) on which a 2-D/3-D run serves its live
+    /// page while it runs (as `grainwave run --serve`; the address is printed to stderr and
+    /// the server stops with the run).
+    #[pyo3(signature = (progress = None, out = None, overwrite = false, force = false, serve = None))]
     fn run(
         &self,
         py: Python<'_>,
@@ -329,6 +332,7 @@ impl PyScenario {
         out: Option<&Bound<'_, PyAny>>,
         overwrite: bool,
         force: bool,
+        serve: Option<String>,
     ) -> PyResult<PyRun> {
         let out = out.map(path_of).transpose()?;
         if let Some(o) = &out
@@ -338,7 +342,13 @@ impl PyScenario {
             return Err(errors::io(grainwave_io::IoError::Exists { path: o.clone() }));
         }
         let loaded = self.loaded();
-        crate::run::execute(py, loaded, Options { force }, progress, out, overwrite)
+        let run = crate::run::Execute {
+            progress,
+            out,
+            overwrite,
+            serve,
+        };
+        crate::run::execute(py, loaded, Options { force }, run)
     }
 
     fn __repr__(&self) -> String {

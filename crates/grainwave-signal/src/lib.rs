@@ -25,6 +25,8 @@ mod config_validate;
 pub mod error;
 pub mod filter;
 pub mod fit;
+pub mod flags;
+pub mod live;
 pub mod pick;
 pub mod plots;
 pub mod pressure;

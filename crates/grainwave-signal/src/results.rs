@@ -3,8 +3,8 @@
 //!
 //! Columns: `file, record_start, arrival_a_s, arrival_b_s, tof_s, distance_m,
 //! speed_m_per_s, peak_a, peak_b, amplitude_m_per_s2, picker, phase, pressure, flags,
-//! record_start_simulated_s` (the last one added at the end, so that the others keep their
-//! places). Missing values are empty cells (never NaN); `record_start` is a date, ISO 8601 UTC
+//! record_start_simulated_s, snr_a, snr_b` (the last three added at the end, so that the
+//! others keep their places; files written before them are still read). Missing values are empty cells (never NaN); `record_start` is a date, ISO 8601 UTC
 //! with microseconds, of real records only; records written by a simulation have none and
 //! give the trigger's simulated time [s] in `record_start_simulated_s` instead; `flags` is
 //! a `;`-separated list.
@@ -14,7 +14,7 @@ use crate::tof::{Flag, RecordResult};
 use std::path::Path;
 
 /// The header of `results.csv`.
-pub const COLUMNS: [&str; 15] = [
+pub const COLUMNS: [&str; 17] = [
     "file",
     "record_start",
     "arrival_a_s",
@@ -30,7 +30,12 @@ pub const COLUMNS: [&str; 15] = [
     "pressure",
     "flags",
     "record_start_simulated_s",
+    "snr_a",
+    "snr_b",
 ];
+
+/// Columns a `results.csv` written by an older grainwave may lack.
+const OPTIONAL: [&str; 3] = ["record_start_simulated_s", "snr_a", "snr_b"];
 
 /// A number as text: the workspace's one CSV number formatter,
 /// [`grainwave_io::csv::format_f64`] (plain for 1e-4 ≤ |v| < 1e16, exponent form otherwise,
@@ -63,6 +68,8 @@ pub fn row(r: &RecordResult) -> Vec<String> {
         opt(r.pressure),
         r.flags.iter().map(|f| f.name()).collect::<Vec<_>>().join(";"),
         opt(r.record_start_simulated_s),
+        opt(r.snr_a),
+        opt(r.snr_b),
     ]
 }
 
@@ -101,11 +108,11 @@ pub fn read(path: &Path) -> Result<Vec<RecordResult>> {
             )
         })
     };
-    // `record_start_simulated_s` may be missing (results.csv written before it existed)
+    // the newer columns may be missing (results.csv written before they existed)
     let idx: Vec<Option<usize>> = COLUMNS
         .iter()
         .map(|c| match col(c) {
-            Err(_) if *c == "record_start_simulated_s" => Ok(None),
+            Err(_) if OPTIONAL.contains(c) => Ok(None),
             r => r.map(Some),
         })
         .collect::<Result<_>>()?;
@@ -157,6 +164,8 @@ pub fn read(path: &Path) -> Result<Vec<RecordResult>> {
             phase: Some(get(11).to_string()).filter(|s| !s.is_empty()),
             pressure: f(12)?,
             flags,
+            snr_a: f(15)?,
+            snr_b: f(16)?,
             amplitude_unit: String::new(),
             notes: vec![],
         });
@@ -215,6 +224,8 @@ mod tests {
             phase: Some("0g".into()),
             pressure: Some(1.25),
             flags: vec![Flag::SaturatedA, Flag::NoArrivalB],
+            snr_a: Some(41.25),
+            snr_b: None,
             amplitude_unit: String::new(),
             notes: vec![],
         };
@@ -222,7 +233,8 @@ mod tests {
         let p = dir.path().join("results.csv");
         write(&p, std::slice::from_ref(&r)).unwrap();
         let text = std::fs::read_to_string(&p).unwrap();
-        assert!(text.starts_with("file,record_start,arrival_a_s,arrival_b_s,tof_s,distance_m,speed_m_per_s,peak_a,peak_b,amplitude_m_per_s2,picker,phase,pressure,flags,record_start_simulated_s\n"));
+        assert!(text.starts_with("file,record_start,arrival_a_s,arrival_b_s,tof_s,distance_m,speed_m_per_s,peak_a,peak_b,amplitude_m_per_s2,picker,phase,pressure,flags,record_start_simulated_s,snr_a,snr_b\n"));
+        assert!(text.contains(",41.25,\n"), "{text}");
         assert!(text.contains("2026-03-01T10:00:00.250000Z"));
         assert!(!text.to_lowercase().contains("nan"));
         assert_eq!(read(&p).unwrap(), vec![r.clone()]);
@@ -235,7 +247,9 @@ mod tests {
         write(&p, std::slice::from_ref(&sim)).unwrap();
         let text = std::fs::read_to_string(&p).unwrap();
         assert!(
-            text.contains("\"data/wave, 1.csv\",,") && text.contains(",7e-6\n") && !text.contains("1970"),
+            text.contains("\"data/wave, 1.csv\",,")
+                && text.contains(",7e-6,41.25,\n")
+                && !text.contains("1970"),
             "{text}"
         );
         assert_eq!(read(&p).unwrap(), vec![sim]);

@@ -15,51 +15,7 @@ use crate::record::SensorRecord;
 use serde::Serialize;
 use std::path::Path;
 
-/// A quality flag of a record.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Flag {
-    /// channel A clipped (over-range marks in the file, or a flat top at the extreme value)
-    SaturatedA,
-    /// channel B clipped
-    SaturatedB,
-    /// no clear arrival on A (no pulse above the noise, or the picker found none)
-    NoArrivalA,
-    /// no clear arrival on B
-    NoArrivalB,
-    /// B arrives before A
-    NegativeTof,
-    /// B and A arrive at the same time (speed undefined)
-    ZeroTof,
-}
-
-impl Flag {
-    /// Name written in `results.csv`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Flag::SaturatedA => "saturated_a",
-            Flag::SaturatedB => "saturated_b",
-            Flag::NoArrivalA => "no_arrival_a",
-            Flag::NoArrivalB => "no_arrival_b",
-            Flag::NegativeTof => "negative_tof",
-            Flag::ZeroTof => "zero_tof",
-        }
-    }
-
-    /// Parses a name written by [`Flag::name`].
-    pub fn parse(s: &str) -> Option<Flag> {
-        [
-            Flag::SaturatedA,
-            Flag::SaturatedB,
-            Flag::NoArrivalA,
-            Flag::NoArrivalB,
-            Flag::NegativeTof,
-            Flag::ZeroTof,
-        ]
-        .into_iter()
-        .find(|f| f.name() == s)
-    }
-}
+pub use crate::flags::Flag;
 
 /// One row of `results.csv`, plus details kept for summaries and plots.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -94,6 +50,11 @@ pub struct RecordResult {
     pub pressure: Option<f64>,
     /// quality flags
     pub flags: Vec<Flag>,
+    /// signal-to-noise ratio of A's first pulse: |peak| / σ of the conditioned trace's
+    /// noise window (the ratio `picker.min_snr` is compared with)
+    pub snr_a: Option<f64>,
+    /// the same for B
+    pub snr_b: Option<f64>,
     /// unit of the peaks and the amplitude
     #[serde(skip)]
     pub amplitude_unit: String,
@@ -482,6 +443,12 @@ fn core(rec: &SensorRecord, cfg: &TofConfig, path: &Path, sc: &mut Scratch) -> R
         (Some(a), Some(b)) if a > 0.0 && b > 0.0 => Some((a * b).sqrt()),
         _ => None,
     };
+    let snr = |k: usize| {
+        pulses[k]
+            .as_ref()
+            .map(|p| p.value.abs() / sigma[k])
+            .filter(|r| r.is_finite())
+    };
     let result = RecordResult {
         file: path.display().to_string(),
         record_start_unix_s: rec.start_unix_s,
@@ -498,6 +465,8 @@ fn core(rec: &SensorRecord, cfg: &TofConfig, path: &Path, sc: &mut Scratch) -> R
         phase: None,
         pressure: None,
         flags,
+        snr_a: snr(0),
+        snr_b: snr(1),
         amplitude_unit: unit,
         notes,
     };

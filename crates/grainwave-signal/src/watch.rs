@@ -107,6 +107,17 @@ impl State {
         let rp = out.join("results.csv");
         if rp.exists() {
             s.results = results::read(&rp)?;
+            // results.csv has no unit column: the unit of the peaks is the summary's, so a
+            // restart keeps `amplitude_unit` (and the fits' unit) instead of losing it
+            let unit = std::fs::read_to_string(out.join("summary.json"))
+                .ok()
+                .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+                .and_then(|v| v["amplitude_unit"].as_str().map(String::from));
+            if let Some(u) = unit {
+                for r in s.results.iter_mut().filter(|r| r.amplitude_unit.is_empty()) {
+                    r.amplitude_unit = u.clone();
+                }
+            }
         }
         let sp = out.join("skipped.csv");
         if sp.exists() {

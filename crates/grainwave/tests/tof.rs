@@ -104,7 +104,7 @@ fn pipeline_recovers_the_speed_law() {
     let mut lines = csv.lines();
     assert_eq!(
         lines.next().unwrap(),
-        "file,record_start,arrival_a_s,arrival_b_s,tof_s,distance_m,speed_m_per_s,peak_a,peak_b,amplitude_m_per_s2,picker,phase,pressure,flags,record_start_simulated_s"
+        "file,record_start,arrival_a_s,arrival_b_s,tof_s,distance_m,speed_m_per_s,peak_a,peak_b,amplitude_m_per_s2,picker,phase,pressure,flags,record_start_simulated_s,snr_a,snr_b"
     );
     assert_eq!(lines.count(), 40);
     assert!(!csv.to_lowercase().contains("nan"));
@@ -388,6 +388,12 @@ fn watch_processes_new_files_once_and_resumes() {
         "the half-written file was read too early: {csv}"
     );
     assert!(out.join("speed_vs_amplitude.png").exists() && out.join("summary.json").exists());
+    let unit_of = || -> String {
+        let s: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+        s["amplitude_unit"].as_str().unwrap().to_string()
+    };
+    assert_eq!(unit_of(), "m/s^2");
     // restart: the old files are not processed again, new ones are appended
     std::fs::copy(&files[3], live.join("wave_004.npz")).unwrap();
     std::fs::write(live.join("wave_005.npz"), b"").unwrap(); // empty: waits, then times out unread
@@ -409,6 +415,8 @@ fn watch_processes_new_files_once_and_resumes() {
     assert!(o.status.success(), "{}", text(&o));
     let rows = read_rows();
     assert_eq!(rows.len(), 4, "{rows:?}");
+    // the restart kept the unit of the amplitudes (results.csv has none)
+    assert_eq!(unit_of(), "m/s^2");
     let mut uniq = rows.clone();
     uniq.sort();
     uniq.dedup();

@@ -51,6 +51,19 @@ pub fn run_with<const D: usize>(
     control: &Control,
     progress: &mut dyn FnMut(u64, u64) -> bool,
 ) -> Result<(Outcome<D>, PackingSummary), RunError> {
+    run_live(loaded, plan, dir, control, None, progress)
+}
+
+/// [`run_with`] with a live page: `live` receives the run's frames and front
+/// ([`super::live`]) as it goes.
+pub fn run_live<const D: usize>(
+    loaded: &crate::scenario::Loaded,
+    plan: &Plan<D>,
+    dir: Option<&Path>,
+    control: &Control,
+    live: Option<&mut dyn super::live::LiveSink>,
+    progress: &mut dyn FnMut(u64, u64) -> bool,
+) -> Result<(Outcome<D>, PackingSummary), RunError> {
     let s = &loaded.scenario.output;
     let every = (plan.steps / s.vtk_frames.max(1) as u64).max(1);
     let mut vtk = match dir {
@@ -79,15 +92,18 @@ pub fn run_with<const D: usize>(
     };
     let shock = super::shock_theory::predict(loaded, &sys)?;
     let mut wave_obs = waves::WaveObserver::new(sensors, slabs, network)?;
-    let mut observers: Vec<&mut dyn Observer<D>> = Vec::new();
-    if let Some(v) = vtk.as_mut() {
-        observers.push(v);
-    }
-    observers.push(&mut wave_obs);
-    if let Some(c) = checkpoints.as_mut() {
-        observers.push(c);
-    }
-    let outcome = super::simulate_system(plan, sys, &mut observers, progress)?;
+    let outcome = {
+        let mut waves_live = super::live::LiveWaves::new(plan, &sys, &mut wave_obs, live);
+        let mut observers: Vec<&mut dyn Observer<D>> = Vec::new();
+        if let Some(v) = vtk.as_mut() {
+            observers.push(v);
+        }
+        observers.push(&mut waves_live);
+        if let Some(c) = checkpoints.as_mut() {
+            observers.push(c);
+        }
+        super::simulate_system(plan, sys, &mut observers, progress)?
+    };
     let mut summary = summary::build(&outcome);
     if control.resume.is_some() || checkpoints.is_some() {
         let resumed = control.resume.as_ref();

@@ -113,13 +113,16 @@ fn truncated_peaks(a: &slabs::SlabArrivals, t_end: f64) -> Vec<bool> {
         .collect()
 }
 
-/// Analyses the slabs; `excitation_speed` [m/s] sets the speed threshold.
-pub fn front_summary<const D: usize>(
+/// The slabs' arrivals so far: the first crossing of `[front] threshold` (a fraction of
+/// the excitation speed for `speed` slabs, of the largest stress change for `stress`
+/// slabs) and the peaks ([`slabs::analyse`]). The summary's front and the live page's both
+/// come from here. Returns them with the threshold.
+pub fn arrivals<const D: usize>(
     l: &Loaded,
     slabs: &Slabs<D>,
     excitation_speed: f64,
-) -> (FrontSummary, slabs::SlabArrivals) {
-    let f = l.scenario.front.clone().expect("a front section");
+) -> (slabs::SlabArrivals, f64) {
+    let f = l.scenario.front.as_ref().expect("a front section");
     let max_change = slabs
         .signals
         .iter()
@@ -132,11 +135,22 @@ pub fn front_summary<const D: usize>(
         SlabQuantity::Speed => f.threshold * excitation_speed,
         SlabQuantity::Stress => f.threshold * max_change,
     };
-    let mut a = slabs::analyse(
+    let a = slabs::analyse(
         slabs,
         threshold.max(f64::MIN_POSITIVE),
         grainwave_dem::measure::arrivals::PEAK_DROP,
     );
+    (a, threshold)
+}
+
+/// Analyses the slabs; `excitation_speed` [m/s] sets the speed threshold.
+pub fn front_summary<const D: usize>(
+    l: &Loaded,
+    slabs: &Slabs<D>,
+    excitation_speed: f64,
+) -> (FrontSummary, slabs::SlabArrivals) {
+    let f = l.scenario.front.clone().expect("a front section");
+    let (mut a, threshold) = arrivals(l, slabs, excitation_speed);
     let peak_truncated = truncated_peaks(&a, slabs.time_s.last().copied().unwrap_or(0.0));
     for (k, &cut) in peak_truncated.iter().enumerate() {
         if cut {

@@ -5,6 +5,7 @@
 
 pub mod experiment;
 pub mod front;
+pub mod live;
 pub mod network;
 pub mod outputs;
 pub mod report;

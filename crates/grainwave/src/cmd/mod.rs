@@ -6,6 +6,7 @@ pub mod prepare;
 pub mod pressure;
 pub mod run;
 pub mod segment;
+pub mod serve;
 pub mod sweep;
 pub mod tof;
 pub mod version;

@@ -43,6 +43,10 @@ pub struct Args {
     /// same thread count); writes a new run folder
     #[arg(long, value_name = "CHECKPOINT")]
     pub resume: Option<PathBuf>,
+    /// 2-D/3-D: the live page (`--serve 127.0.0.1:8051`): progress, energy, walls, sensors,
+    /// front and space–time map
+    #[command(flatten)]
+    pub serve: crate::cmd::serve::ServeArgs,
 }
 
 fn default_out(path: &std::path::Path) -> PathBuf {
@@ -61,9 +65,16 @@ pub fn run(args: Args) -> miette::Result<()> {
         eprintln!("note: {n}");
     }
     let opts = Options { force: args.force };
+    if args.serve.serve.is_some() && loaded.scenario.simulation.dimension == 1 {
+        miette::bail!(
+            "--serve shows a 2-D/3-D run live; a chain (simulation.dimension = 1) runs in seconds: open its run folder's plots instead"
+        );
+    }
+    // bound before the plan (which may prepare a packing for minutes): the page is there at once
+    let dash = crate::cmd::serve::start(&args.serve, grainwave_dashboard::Page::Run)?;
     let plan = match Plan::new(&loaded, &opts)? {
-        Plan::Packing2(plan) => return run_packing::<2>(&args, &loaded, *plan),
-        Plan::Packing3(plan) => return run_packing::<3>(&args, &loaded, *plan),
+        Plan::Packing2(plan) => return run_packing::<2>(&args, &loaded, *plan, dash),
+        Plan::Packing3(plan) => return run_packing::<3>(&args, &loaded, *plan, dash),
         Plan::Chain(plan) => *plan,
     };
     if args.checkpoint_every.is_some() || args.resume.is_some() {
@@ -113,6 +124,7 @@ fn run_packing<const D: usize>(
     args: &Args,
     loaded: &scenario::Loaded,
     mut plan: grainwave_sim::packing::Plan<D>,
+    dash: Option<grainwave_dashboard::Dashboard>,
 ) -> miette::Result<()> {
     use grainwave_sim::packing;
     use grainwave_sim::packing::restart::{Every, Resume};
@@ -152,17 +164,26 @@ fn run_packing<const D: usize>(
             out.target().join(packing::restart::CHECKPOINT_FILE).display()
         );
     }
+    let mut sink = dash.as_ref().map(|d| crate::cmd::serve::HubSink(d.hub()));
     let bar = progress_bar(plan.steps, args.quiet);
     if let Some(r) = &control.resume {
         bar.set_position(r.step()?);
     }
-    let result = packing::experiment::run_with(loaded, &plan, Some(out.path()), &control, &mut |step, _| {
-        bar.set_position(step);
-        true
-    });
+    let result = packing::experiment::run_live(
+        loaded,
+        &plan,
+        Some(out.path()),
+        &control,
+        sink.as_mut().map(|s| s as &mut dyn packing::live::LiveSink),
+        &mut |step, _| {
+            bar.set_position(step);
+            true
+        },
+    );
     bar.finish_and_clear();
-    let summary = match result {
-        Ok((_, summary)) => summary,
+    // the folder is committed or failed before the page is told, so that its downloads exist
+    let result: Result<_, miette::Report> = match result {
+        Ok((_, summary)) => out.commit().map(|path| (summary, path)).map_err(Into::into),
         Err(e) => {
             use miette::Diagnostic;
             let help = e.help().map(|h| format!("\nhelp: {h}")).unwrap_or_default();
@@ -171,10 +192,14 @@ fn run_packing<const D: usize>(
                 args.scenario.display()
             ))?;
             eprintln!("failure written to {}", path.join("failure.txt").display());
-            return Err(e.into());
+            Err(e.into())
         }
     };
-    let path = out.commit()?;
+    if let Some(d) = dash {
+        live_done(&d, &result);
+        crate::cmd::serve::finish(&args.serve, d);
+    }
+    let (summary, path) = result?;
     if !args.quiet {
         println!("grainwave run: {}", summary.description);
         println!(
@@ -238,6 +263,21 @@ fn run_packing<const D: usize>(
         println!("  output: {}", path.display());
     }
     Ok(())
+}
+
+/// Tells the live page how the run ended, and offers the run folder's files for download.
+fn live_done(
+    d: &grainwave_dashboard::Dashboard,
+    result: &miette::Result<(grainwave_sim::packing::summary::PackingSummary, PathBuf)>,
+) {
+    let (done, files) = grainwave_sim::packing::live::done_event(match result {
+        Ok((s, path)) => Ok((s, Some(path.as_path()))),
+        Err(e) => Err(e.to_string()),
+    });
+    for (name, path) in files {
+        d.allow_download(&name, path);
+    }
+    d.hub().set("done", &done);
 }
 
 fn progress_bar(steps: u64, quiet: bool) -> ProgressBar {

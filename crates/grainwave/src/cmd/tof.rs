@@ -15,6 +15,8 @@ use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
+mod live;
+
 /// Arguments of `grainwave tof`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -91,6 +93,9 @@ pub struct Args {
     /// no progress bar or summary on the console
     #[arg(long, short)]
     pub quiet: bool,
+    /// with --watch: the live page (`--serve 127.0.0.1:8050`)
+    #[command(flatten)]
+    pub serve: crate::cmd::serve::ServeArgs,
 }
 
 /// The flag that sets each configuration key (for errors found after the flags are applied).
@@ -217,6 +222,11 @@ pub fn run(args: Args) -> miette::Result<()> {
             .build_global()
             .map_err(|e| cli_err("--threads", e.to_string(), "a positive number of threads"))?;
     }
+    if args.serve.serve.is_some() && args.watch.is_none() {
+        miette::bail!(
+            "--serve shows a live analysis and needs --watch DIR; a finished batch's plots are in its output folder"
+        );
+    }
     if let Some(dir) = args.watch.clone() {
         return run_watch(&args, cfg, cfg_path, dir);
     }
@@ -338,27 +348,38 @@ fn run_watch(args: &Args, cfg: TofConfig, cfg_path: Option<PathBuf>, dir: PathBu
     };
     // results.csv and skipped.csv are written by the watch loop (State::save); here the
     // summary and the plots
-    let write_all = |state: &watch::State, plots_now: bool| -> miette::Result<()> {
-        let results = state.attached_results(ctx.as_ref());
-        let info = RunInfo {
-            files: state.results.len() + state.skipped.len(),
-            analysed: state.results.len(),
-            ..info.clone()
+    let write_all =
+        |state: &watch::State, plots_now: bool| -> miette::Result<grainwave_signal::batch::FitSummary> {
+            let results = state.attached_results(ctx.as_ref());
+            let info = RunInfo {
+                files: state.results.len() + state.skipped.len(),
+                analysed: state.results.len(),
+                ..info.clone()
+            };
+            let fits =
+                summary::write_summary(&out, &results, &state.skipped, &cfg, ctx.as_ref(), &info, started)?;
+            if plots_now && !args.no_plots && !results.is_empty() {
+                let latest = results.last().map(|r| PathBuf::from(&r.file));
+                plots::tof_figures(
+                    &out,
+                    &results,
+                    &fits,
+                    &cfg,
+                    args.plot_record.as_deref().or(latest.as_deref()),
+                )?;
+            }
+            Ok(fits)
         };
-        let fits =
-            summary::write_summary(&out, &results, &state.skipped, &cfg, ctx.as_ref(), &info, started)?;
-        if plots_now && !args.no_plots && !results.is_empty() {
-            let latest = results.last().map(|r| PathBuf::from(&r.file));
-            plots::tof_figures(
-                &out,
-                &results,
-                &fits,
-                &cfg,
-                args.plot_record.as_deref().or(latest.as_deref()),
-            )?;
+    let mut page = live::TofLive::start(&args.serve, &dir, &out, &cfg, cfg_path.as_deref())?;
+    if let Some(p) = page.as_mut()
+        && out.join("results.csv").is_file()
+    {
+        // a restart: the page starts with what the folder holds
+        if let Ok(state) = watch::State::load(&out) {
+            let fits = grainwave_signal::batch::fit_results(&state.attached_results(ctx.as_ref()), &cfg);
+            p.update(&state, ctx.as_ref(), &fits, 0);
         }
-        Ok(())
-    };
+    }
     let mut on_pass = |state: &watch::State, pass: &watch::Pass| -> grainwave_signal::Result<()> {
         if !args.quiet {
             for r in &pass.analysed {
@@ -383,14 +404,22 @@ fn run_watch(args: &Args, cfg: TofConfig, cfg_path: Option<PathBuf>, dir: PathBu
             }
         }
         let due = last_plot.is_none_or(|t| t.elapsed() >= refresh);
-        write_all(state, due).map_err(|e| grainwave_signal::SignalError::invalid(e.to_string(), None))?;
+        let fits =
+            write_all(state, due).map_err(|e| grainwave_signal::SignalError::invalid(e.to_string(), None))?;
+        if let Some(p) = page.as_mut() {
+            p.update(state, ctx.as_ref(), &fits, state.every_this_run);
+        }
         if due {
             last_plot = Some(Instant::now());
         }
         Ok(())
     };
     let state = watch::run(&opts, &cfg, ctx.as_ref(), &|| false, &mut on_pass)?;
-    write_all(&state, true)?;
+    let fits = write_all(&state, true)?;
+    if let Some(mut p) = page {
+        p.update(&state, ctx.as_ref(), &fits, state.every_this_run);
+        p.finish(&args.serve);
+    }
     if !args.quiet {
         println!(
             "analysed {} new record(s) ({} in total), {} passed over by --every, {} skipped; results in {}",
