@@ -76,6 +76,9 @@ fn main() -> miette::Result<()> {
     }
     let matches = command().get_matches();
     let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
+    if !matches!(cli.command, Command::Version(_)) {
+        cmd::ranks::refuse_several_ranks()?;
+    }
     match cli.command {
         Command::Run(a) => cmd::run::run(a),
         Command::Prepare(a) => cmd::prepare::run(a),

@@ -135,3 +135,42 @@ fn negative_values_are_accepted_where_valid() {
     ));
     assert!(t.contains("missing.csv") && !t.contains("--level"), "{t}");
 }
+
+/// Under `mpirun -np 2` each rank would run the whole scenario into the same folder: refused
+/// before anything is written; one rank runs as usual.
+#[test]
+fn several_mpi_ranks_are_refused_before_anything_is_written() {
+    let tmp = tempfile::tempdir().unwrap();
+    let scenario = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/thesis/hertz_chain.toml"
+    );
+    for var in ["OMPI_COMM_WORLD_SIZE", "PMI_SIZE"] {
+        let o = Command::new(env!("CARGO_BIN_EXE_grainwave"))
+            .args(["run", scenario, "--out", "r", "-q"])
+            .env(var, "2")
+            .current_dir(tmp.path())
+            .output()
+            .unwrap();
+        // miette wraps long lines: compare with single spaces
+        let t = text(&o)
+            .replace('│', " ")
+            .split_whitespace()
+            .collect::<Vec<_>>()
+            .join(" ");
+        assert!(!o.status.success(), "{t}");
+        assert!(
+            t.contains("2 MPI ranks") && t.contains(var) && t.contains("--threads"),
+            "{t}"
+        );
+        assert!(!tmp.path().join("r").exists());
+    }
+    let o = Command::new(env!("CARGO_BIN_EXE_grainwave"))
+        .args(["run", scenario, "--out", "r", "-q"])
+        .env("OMPI_COMM_WORLD_SIZE", "1")
+        .current_dir(tmp.path())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    assert!(tmp.path().join("r/summary.json").exists());
+}

@@ -4,6 +4,7 @@ pub mod flags;
 pub mod photoelastic;
 pub mod prepare;
 pub mod pressure;
+pub mod ranks;
 pub mod run;
 pub mod segment;
 pub mod serve;
