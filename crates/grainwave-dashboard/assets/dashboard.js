@@ -50,18 +50,21 @@ const GW = (() => {
     let due = false;
     return () => { if (!due) { due = true; setTimeout(() => { due = false; f(); }, ms); } };
   }
-  // merges [{x:[], y:[]}] into uPlot's aligned data: one sorted x, a y column per series
+  // merges [{x:[], y:[], id?:[]}] into uPlot's aligned data: one sorted x, a y column per
+  // series; `data.ids[k][row]` is the id of series k's point at that row (for clicks)
   function aligned(series) {
     const xs = [];
-    series.forEach((s, k) => s.x.forEach((x, i) => { if (isFinite(x) && isFinite(s.y[i])) xs.push([x, k, s.y[i]]); }));
+    series.forEach((s, k) => s.x.forEach((x, i) => { if (isFinite(x) && isFinite(s.y[i])) xs.push([x, k, s.y[i], s.id ? s.id[i] : null]); }));
     xs.sort((a, b) => a[0] - b[0]);
     const out = [[]].concat(series.map(() => []));
-    for (const [x, k, y] of xs) {
+    const ids = series.map(() => []);
+    for (const [x, k, y, id] of xs) {
       const n = out[0].length;
-      if (n > 0 && out[0][n - 1] === x && out[k + 1][n - 1] === null) { out[k + 1][n - 1] = y; continue; }
+      if (n > 0 && out[0][n - 1] === x && out[k + 1][n - 1] === null) { out[k + 1][n - 1] = y; ids[k][n - 1] = id; continue; }
       out[0].push(x);
-      series.forEach((_, j) => out[j + 1].push(j === k ? y : null));
+      series.forEach((_, j) => { out[j + 1].push(j === k ? y : null); ids[j].push(j === k ? id : null); });
     }
+    out.ids = ids;
     return out;
   }
   const palette = ["#1f6fb2", "#d9480f", "#2b8a3e", "#862e9c", "#c2255c", "#e67700", "#0b7285", "#495057", "#5c940d", "#364fc7"];

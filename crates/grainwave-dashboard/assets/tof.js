@@ -2,7 +2,7 @@
 "use strict";
 (() => {
   const { $, el, num, us } = GW;
-  let meta = {}, records = [], skipped = [], fits = null, shown = null, arrivals = [];
+  let meta = {}, records = [], skipped = [], fits = null, shown = null, arrivals = [], cloudData = null;
   const flagsText = (f) => (f && f.length ? f.join("; ") : "");
   const table = GW.table($("#records"), [
     { key: "index", label: "#" },
@@ -51,16 +51,29 @@
     // the cloud: usable points, rejected points, bin means, fitted laws
     const use = records.filter((r) => r.usable && r.amplitude > 0 && r.speed_m_per_s > 0);
     const flagged = records.filter((r) => !r.usable && r.amplitude > 0 && r.speed_m_per_s > 0);
-    const series = [{ x: use.map((r) => r.amplitude), y: use.map((r) => r.speed_m_per_s) }];
+    const series = [{ x: use.map((r) => r.amplitude), y: use.map((r) => r.speed_m_per_s), id: use.map((r) => r.index) }];
     const labels = [GW.scatter("records", "#1f6fb2", 5)];
-    if (flagged.length) { series.push({ x: flagged.map((r) => r.amplitude), y: flagged.map((r) => r.speed_m_per_s) }); labels.push(GW.scatter("flagged", "#adb5bd", 4)); }
+    if (flagged.length) { series.push({ x: flagged.map((r) => r.amplitude), y: flagged.map((r) => r.speed_m_per_s), id: flagged.map((r) => r.index) }); labels.push(GW.scatter("flagged", "#adb5bd", 4)); }
     if (fits) {
       const bins = fits.bins.filter((b) => b.amplitude_mean != null && b.speed_mean != null);
       if (bins.length) { series.push({ x: bins.map((b) => b.amplitude_mean), y: bins.map((b) => b.speed_mean) }); labels.push(GW.scatter("bin mean ± s.e.m.", "#111", 8)); }
       fits.fits.forEach((f, k) => { series.push({ x: f.curve[0], y: f.curve[1] }); labels.push(GW.line(f.model, GW.palette[(k + 1) % GW.palette.length], 2)); });
     }
     $("#n-points").textContent = fits ? `(${fits.n_points} points in the fits, amplitude in ${fits.amplitude_unit})` : "";
-    if (use.length + flagged.length > 0) cloud.update(GW.aligned(series), labels);
+    if (use.length + flagged.length > 0) {
+      cloudData = GW.aligned(series);
+      cloud.update(cloudData, labels);
+      if (cloud.u && !cloud.u.clickable) {
+        // a click on a point shows that record's waveforms
+        cloud.u.clickable = true;
+        cloud.u.over.addEventListener("click", () => {
+          const row = cloud.u.cursor.idx;
+          if (row == null || !cloudData) return;
+          const id = cloudData.ids.map((col) => col[row]).find((v) => v != null);
+          if (id != null) load(id);
+        });
+      }
+    }
     // speed against time, one series per flight phase
     const phases = [...new Set(records.map((r) => r.phase ?? "–"))];
     const byPhase = phases.map((p) => records.filter((r) => (r.phase ?? "–") === p && r.speed_m_per_s > 0 && r.time_s != null));

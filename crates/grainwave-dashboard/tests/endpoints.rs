@@ -203,6 +203,29 @@ fn events_reach_open_pages_within_a_second_and_late_pages_get_the_history() {
 }
 
 #[test]
+fn a_page_that_goes_away_stops_nothing() {
+    let d = start(Page::Tof);
+    let hub = d.hub();
+    let mut gone = Stream::open(d.address());
+    hub.append("record", &json!({ "index": 0 }));
+    gone.until("\"index\":0", Duration::from_secs(2));
+    drop(gone);
+    // publishing goes on, at once, and a new page gets everything
+    let t0 = Instant::now();
+    for i in 1..1000 {
+        hub.append("record", &json!({ "index": i }));
+    }
+    assert!(t0.elapsed() < Duration::from_secs(1));
+    let mut again = Stream::open(d.address());
+    again.until("\"index\":999}", Duration::from_secs(5));
+    // a half-sent request does not hold the server either
+    let mut half = TcpStream::connect(d.address()).unwrap();
+    write!(half, "GET /events HTTP/1.1\r\nHo").unwrap();
+    assert_eq!(get(d.address(), "/").0, 200);
+    drop(half);
+}
+
+#[test]
 fn a_large_history_is_sent_in_chunks_and_the_server_stops_cleanly() {
     let d = start(Page::Tof);
     let hub = d.hub();

@@ -58,11 +58,14 @@ fn browser(chrome: &Path, url: &str, mode: &str, profile: &Path) -> std::process
             // run once it has closed the stream (`end`, or `?snapshot=1`)
             "--virtual-time-budget=10000",
             &format!("--user-data-dir={}", profile.display()),
+            // the page's console on stderr: an uncaught error fails the test
+            "--enable-logging=stderr",
+            "--v=0",
             mode,
             url,
         ])
         .stdout(Stdio::piped())
-        .stderr(Stdio::null())
+        .stderr(Stdio::piped())
         .spawn()
         .expect("start chromium")
 }
@@ -80,8 +83,18 @@ fn finish(mut c: std::process::Child, limit: Duration) -> String {
         std::thread::sleep(Duration::from_millis(50));
     }
     let mut out = String::new();
+    let mut err = String::new();
     use std::io::Read;
     c.stdout.take().unwrap().read_to_string(&mut out).unwrap();
+    c.stderr.take().unwrap().read_to_string(&mut err).unwrap();
+    let console: Vec<&str> = err.lines().filter(|l| l.contains("CONSOLE")).collect();
+    assert!(
+        !console
+            .iter()
+            .any(|l| l.contains("Uncaught") || l.contains("Error")),
+        "the page's console:\n{}",
+        console.join("\n")
+    );
     out
 }
 
