@@ -201,6 +201,16 @@ fn run_serve_streams_frames_and_the_summary() {
     assert_eq!(st, 200);
     assert_eq!(body, std::fs::read(tmp.path().join("mg/summary.json")).unwrap());
     assert_eq!(get(w.addr, "/download/..%2F..%2Fetc%2Fpasswd").0, 404);
+    // --serve-wait serves until Ctrl-C, which keeps the finished folder
+    let mut w = w;
+    let st = std::process::Command::new("kill")
+        .args(["-INT", &w.child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let code = w.wait(Duration::from_secs(20)).code();
+    assert_eq!(code, Some(130));
+    assert!(tmp.path().join("mg/summary.json").exists());
 }
 
 #[test]

@@ -197,6 +197,10 @@ fn run_packing<const D: usize>(
     };
     if let Some(d) = dash {
         live_done(&d, &result);
+        if let (Err(e), true) = (&result, args.serve.serve_wait) {
+            // said now: with --serve-wait the command returns only at Ctrl-C
+            eprintln!("{e:?}");
+        }
         crate::cmd::serve::finish(&args.serve, d);
     }
     let (summary, path) = result?;

@@ -370,7 +370,11 @@ fn run_watch(args: &Args, cfg: TofConfig, cfg_path: Option<PathBuf>, dir: PathBu
             }
             Ok(fits)
         };
-    let mut page = live::TofLive::start(&args.serve, &dir, &out, &cfg, cfg_path.as_deref())?;
+    // (a folder that is not there is refused by the watch itself, before any page)
+    let mut page = match dir.is_dir() {
+        true => live::TofLive::start(&args.serve, &dir, &out, &cfg, cfg_path.as_deref())?,
+        false => None,
+    };
     if let Some(p) = page.as_mut()
         && out.join("results.csv").is_file()
     {
