@@ -27,16 +27,13 @@ const GW = (() => {
   };
   // the event stream: handlers[kind](data); `reset` clears, `caught_up` follows the
   // history, `end` marks the work over. `?snapshot=1` stops listening once caught up (a
-  // still page for screenshots); `?stop_after=KIND:N` after the N-th event of KIND.
+  // still page for screenshots).
   const query = new URLSearchParams(location.search);
   function connect(handlers) {
     const conn = $("#conn");
     const set = (cls, text) => { if (conn) { conn.className = cls; conn.textContent = text; } };
     const es = new EventSource("/events");
     const stop = (why) => { es.close(); set("ended", why); document.body.dataset.stopped = "1"; };
-    const [stopKind, stopN] = (query.get("stop_after") || ":").split(":");
-    let seen = 0;
-    if (stopKind) es.addEventListener(stopKind, () => { seen += 1; if (seen >= Number(stopN || 1)) setTimeout(() => stop(`stopped after ${seen} ${stopKind} event(s)`), 0); });
     es.addEventListener("caught_up", () => { set("live", "live"); document.body.dataset.caughtUp = "1"; if (query.get("snapshot") === "1") stop("snapshot"); });
     es.addEventListener("end", () => { set("ended", "finished: the data stay on this page"); es.close(); document.body.dataset.ended = "1"; });
     es.addEventListener("error", () => { if (document.body.dataset.ended !== "1" && document.body.dataset.stopped !== "1") set("lost", "connection lost, retrying…"); });
