@@ -70,23 +70,38 @@ fn browser(chrome: &Path, url: &str, mode: &str, profile: &Path) -> std::process
         .expect("start chromium")
 }
 
-fn finish(mut c: std::process::Child, limit: Duration) -> String {
+fn finish(c: std::process::Child, limit: Duration) -> String {
+    finish_all(c, limit).0
+}
+
+/// Waits for chromium: (stdout, stderr, status); fails on an error in the page's console.
+fn finish_all(mut c: std::process::Child, limit: Duration) -> (String, String, std::process::ExitStatus) {
     let t0 = Instant::now();
-    loop {
-        if c.try_wait().unwrap().is_some() {
-            break;
+    // drained while it runs (a full pipe would stall it)
+    let mut so = c.stdout.take().unwrap();
+    let mut se = c.stderr.take().unwrap();
+    use std::io::Read;
+    let out = std::thread::spawn(move || {
+        let mut s = String::new();
+        let _ = so.read_to_string(&mut s);
+        s
+    });
+    let err = std::thread::spawn(move || {
+        let mut s = String::new();
+        let _ = se.read_to_string(&mut s);
+        s
+    });
+    let status = loop {
+        if let Some(st) = c.try_wait().unwrap() {
+            break st;
         }
         if t0.elapsed() > limit {
             let _ = c.kill();
             panic!("chromium still running after {limit:?}");
         }
         std::thread::sleep(Duration::from_millis(50));
-    }
-    let mut out = String::new();
-    let mut err = String::new();
-    use std::io::Read;
-    c.stdout.take().unwrap().read_to_string(&mut out).unwrap();
-    c.stderr.take().unwrap().read_to_string(&mut err).unwrap();
+    };
+    let (out, err) = (out.join().unwrap(), err.join().unwrap());
     let console: Vec<&str> = err.lines().filter(|l| l.contains("CONSOLE")).collect();
     assert!(
         !console
@@ -95,7 +110,32 @@ fn finish(mut c: std::process::Child, limit: Duration) -> String {
         "the page's console:\n{}",
         console.join("\n")
     );
-    out
+    (out, err, status)
+}
+
+/// A screenshot of `url` into `shot`; chromium is started again (up to three times) when
+/// it exits without writing the file.
+fn screenshot(chrome: &Path, url: &str, shot: &Path, profile: &Path) {
+    let _ = std::fs::remove_file(shot);
+    let mut last = String::new();
+    for attempt in 0..3 {
+        let c = browser(
+            chrome,
+            url,
+            &format!("--screenshot={}", shot.display()),
+            &profile.join(attempt.to_string()),
+        );
+        let (_, err, status) = finish_all(c, Duration::from_secs(120));
+        if shot.exists() {
+            return;
+        }
+        last = format!(
+            "{status}: {}",
+            err.lines().rev().take(15).collect::<Vec<_>>().join("\n")
+        );
+        eprintln!("chromium wrote no screenshot (attempt {attempt}): {last}");
+    }
+    panic!("no screenshot {} after three tries: {last}", shot.display());
 }
 
 /// The text of the first element with `attr` in `dom` (`id="n-records"` → its text).
@@ -241,14 +281,12 @@ fn tof_page_in_chromium_shows_the_records_the_fit_and_the_last_arrival() {
         tmp.path(),
     );
     let shot = shots().join("tof.png");
-    let _ = std::fs::remove_file(&shot);
-    let c = browser(
+    screenshot(
         &chrome,
         &format!("http://{}/?snapshot=1", w2.addr),
-        &format!("--screenshot={}", shot.display()),
+        &shot,
         &tmp.path().join("profile2"),
     );
-    finish(c, Duration::from_secs(120));
     keep(&shot, "dashboard_tof.png");
 }
 
@@ -296,15 +334,6 @@ fn run_page_in_chromium_shows_the_finished_run() {
     // the sensors' plots were drawn (one uPlot canvas each, with the energy, drift, walls, front)
     assert!(dom.matches("class=\"uplot").count() >= 7, "plots");
     let shot = shots().join("run.png");
-    let _ = std::fs::remove_file(&shot);
-    finish(
-        browser(
-            &chrome,
-            &url,
-            &format!("--screenshot={}", shot.display()),
-            &tmp.path().join("p2"),
-        ),
-        Duration::from_secs(120),
-    );
+    screenshot(&chrome, &url, &shot, &tmp.path().join("p2"));
     keep(&shot, "dashboard_run.png");
 }
