@@ -1,7 +1,8 @@
 //! The frictional pair loop on a team of threads: the same numbers to the bit on one, two
 //! and three threads (forces, torques, spins, tangential springs, energies), in 3-D and
 //! 2-D, with damping and rolling resistance, across neighbour-list rebuilds.
-use grainwave_dem::contact::tangential::{Rolling, TangentialModel};
+use grainwave_dem::contact::damping::DampingRule;
+use grainwave_dem::contact::tangential::{Rolling, TangentialModel, VelocityArm};
 use grainwave_dem::contact::{LinearStiffness, NormalModel};
 use grainwave_dem::{Material, Shape, SimBox, Species, System, SystemBuilder};
 
@@ -139,6 +140,8 @@ fn bits<const D: usize>(s: &System<D>) -> Vec<u64> {
             t.damping_power_w,
             s.total_energy(),
             s.kinetic_energy(),
+            s.ledger().dissipated_j,
+            s.ledger().work_in_j,
         ]
         .map(f64::to_bits),
     );
@@ -232,4 +235,118 @@ fn threaded_frictional_runs_resume_bit_for_bit() {
             "resumed into the system that ran past the checkpoint"
         );
     });
+}
+
+/// The fcc packing without rolling resistance (the case the lanes take), with the velocity
+/// arm and damping rule given.
+fn fcc_sliding(arm: VelocityArm, rule: DampingRule) -> SystemBuilder<3> {
+    let mut b = fcc();
+    b.tangential(
+        TangentialModel::Mindlin {
+            friction: 0.5,
+            damping_ratio: 0.5,
+        },
+        None,
+    )
+    .velocity_arm(arm)
+    .damping_rule(rule);
+    b
+}
+
+fn fcc_contact_point() -> SystemBuilder<3> {
+    fcc_sliding(VelocityArm::ContactPoint, DampingRule::default())
+}
+
+fn fcc_lammps() -> SystemBuilder<3> {
+    fcc_sliding(VelocityArm::Radius, DampingRule::LammpsTsuji)
+}
+
+/// Runs `steps` steps on `threads` with the lanes on or off; the state's bits, the lane
+/// count and the system.
+fn run_lanes<const D: usize>(
+    make: fn() -> SystemBuilder<D>,
+    threads: usize,
+    steps: usize,
+    lanes: bool,
+) -> (Vec<u64>, u64, System<D>) {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        let mut s = make().build().unwrap();
+        // (the build's force evaluation ran on lanes: counted from here)
+        s.set_frictional_lanes(lanes);
+        let before = s.frictional_lane_contacts();
+        for _ in 0..steps {
+            s.step().unwrap();
+        }
+        (bits(&s), s.frictional_lane_contacts() - before, s)
+    })
+}
+
+/// Contacts at the Coulomb cap after `steps` steps (the pair-by-pair loop, recording).
+fn sliding_contacts<const D: usize>(make: fn() -> SystemBuilder<D>, steps: usize) -> usize {
+    let mut b = make();
+    b.record_contacts(true);
+    let mut s = b.build().unwrap();
+    for _ in 0..steps {
+        s.step().unwrap();
+    }
+    let r = s.contact_record().unwrap();
+    let mu = s.laws().tangential().friction();
+    r.pair_force
+        .iter()
+        .zip(&r.pair_tangential)
+        .filter(|(f, t)| {
+            let mag = t.iter().map(|x| x * x).sum::<f64>().sqrt();
+            **f > 0.0 && mag >= mu * **f * (1.0 - 1e-12)
+        })
+        .count()
+}
+
+fn lanes_match_pair_by_pair<const D: usize>(make: fn() -> SystemBuilder<D>, steps: usize) {
+    // the comparison means something: contacts slide at the cap, springs are loaded, energy
+    // is dissipated and the lists are rebuilt
+    let sliding = sliding_contacts(make, steps);
+    assert!(sliding > 20, "{sliding} sliding contacts");
+    let (reference, none, s) = run_lanes(make, 1, steps, false);
+    assert_eq!(none, 0, "the pair-by-pair loop ran no lanes");
+    let h = s.tangential_history().unwrap();
+    let loaded = h.ft.iter().filter(|f| f.iter().any(|x| *x != 0.0)).count();
+    assert!(loaded > 1000, "{loaded} loaded springs");
+    assert!(s.ledger().dissipated_j > 0.0, "{:?}", s.ledger());
+    assert!(s.neighbors().builds > 2, "{} builds", s.neighbors().builds);
+    for threads in [1, 2, 3] {
+        let (lanes, contacts, _) = run_lanes(make, threads, steps, true);
+        // every touching contact of every evaluation went through the lanes
+        assert!(
+            contacts as usize > loaded * steps / 2,
+            "{threads} threads: {contacts} lane contacts for {loaded} springs × {steps} steps"
+        );
+        let first = reference.iter().zip(&lanes).position(|(a, b)| a != b);
+        assert_eq!(first, None, "{threads} threads: first number the lanes change");
+        assert_eq!(reference.len(), lanes.len());
+    }
+}
+
+#[test]
+fn lanes_give_the_pair_by_pair_bits_for_hertz_mindlin_spheres() {
+    lanes_match_pair_by_pair(fcc_contact_point, 120);
+}
+
+#[test]
+fn lanes_give_the_pair_by_pair_bits_with_lammps_arm_and_damping() {
+    lanes_match_pair_by_pair(fcc_lammps, 120);
+}
+
+#[test]
+fn lanes_give_the_pair_by_pair_bits_for_linear_disks() {
+    lanes_match_pair_by_pair(hex, 120);
+}
+
+#[test]
+fn rolling_resistance_stays_pair_by_pair() {
+    let (_, contacts, _) = run_lanes(fcc, 1, 5, true);
+    assert_eq!(contacts, 0, "rolling resistance is not on the lanes");
 }

@@ -141,6 +141,9 @@ pub struct PackingOptions {
     /// how the restitution becomes the dashpot coefficient (`calibrated`, grainwave's, or
     /// `lammps_tsuji`, LAMMPS's `damping tsuji` α(e))
     pub damping_rule: grainwave_dem::contact::damping::DampingRule,
+    /// evaluate the frictional contacts pair by pair instead of on vector lanes (the same
+    /// numbers; for comparing the two loops)
+    pub pair_by_pair: bool,
 }
 
 impl PackingOptions {
@@ -211,6 +214,7 @@ impl Default for PackingOptions {
             rolling_friction: 0.0,
             velocity_arm: Default::default(),
             damping_rule: Default::default(),
+            pair_by_pair: false,
         }
     }
 }
@@ -276,6 +280,9 @@ pub struct PackingBench {
     pub cross_chunk_pairs: usize,
     /// ghost records of the chunks (distinct partners in later chunks)
     pub ghosts: usize,
+    /// touching frictional contacts evaluated on vector lanes during the steps (0 pair by
+    /// pair, or without friction)
+    pub frictional_lane_contacts: u64,
     /// translational kinetic energy Σ ½ m v² before the first step [J]
     pub kinetic_energy_initial_j: f64,
     /// translational kinetic energy Σ ½ m v² after the last step [J] (LAMMPS's `ke`)
@@ -376,11 +383,13 @@ pub fn packing(path: &std::path::Path, opt: &PackingOptions) -> Result<PackingBe
         );
     }
     let mut sys = b.build()?;
+    sys.set_frictional_lanes(!opt.pair_by_pair);
     let build_seconds = t1.elapsed().as_secs_f64();
     let n = sys.particles.len();
     let pairs = sys.neighbors().pairs.len();
     let contacts = sys.contact_count();
     let builds0 = sys.neighbors().builds;
+    let lanes0 = sys.frictional_lane_contacts();
     let ke0 = sys.particles.kinetic_energy();
     let cpu0 = process_cpu_seconds();
     let start = std::time::Instant::now();
@@ -421,6 +430,7 @@ pub fn packing(path: &std::path::Path, opt: &PackingOptions) -> Result<PackingBe
         kernel_chunks: sys.neighbors().dense().chunk_count(),
         cross_chunk_pairs: sys.neighbors().dense().remote_pairs(),
         ghosts: sys.neighbors().dense().ghosts(),
+        frictional_lane_contacts: sys.frictional_lane_contacts() - lanes0,
         kinetic_energy_initial_j: ke0,
         kinetic_energy_j: sys.particles.kinetic_energy(),
         rotational_energy_j: sys.particles.rotational_energy(),

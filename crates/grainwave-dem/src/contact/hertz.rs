@@ -24,6 +24,7 @@ pub fn sphere_cylinder_stiffness(e_star: f64, r_s: f64, r_c: f64) -> f64 {
 pub struct HertzKernel;
 
 impl LawKernel for HertzKernel {
+    const LANES: bool = true;
     const KIND: u8 = PairKind::Power32 as u8;
     #[inline(always)]
     fn elastic(&self, _kind: u8, k: f64, delta: f64) -> (f64, f64) {

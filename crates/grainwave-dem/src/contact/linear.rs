@@ -23,6 +23,7 @@ pub fn line_contact_stiffness(e_star: f64, l: f64) -> f64 {
 pub struct LinearKernel;
 
 impl LawKernel for LinearKernel {
+    const LANES: bool = true;
     const KIND: u8 = PairKind::Linear as u8;
     #[inline(always)]
     fn elastic(&self, _kind: u8, k: f64, delta: f64) -> (f64, f64) {

@@ -114,6 +114,10 @@ pub trait LawKernel: Sync {
     /// pair of a uniform kernel (unused when `MIXED`); only [`mixed::MixedKernel`] reads
     /// the `kind` arguments below.
     const KIND: u8;
+    /// True when [`LawKernel::elastic_in`] is [`LawKernel::elastic`] and the law's
+    /// functions are straight-line arithmetic: the frictional loop may then evaluate its
+    /// contacts on vector lanes (`forces::frictional_lanes`).
+    const LANES: bool = false;
     /// Elastic force F(δ) [N] and elastic energy U(δ) [J] for overlap δ > 0 of pair `p`.
     fn elastic(&self, kind: u8, k: f64, delta: f64) -> (f64, f64);
     /// The factor multiplying the damping coefficient: 1 for a linear dashpot, δ^{1/4} for

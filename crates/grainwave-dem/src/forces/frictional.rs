@@ -79,6 +79,9 @@ pub struct Friction {
     /// time step [s] of the spring increment −k_t v_t dt (0 for the force evaluation of a
     /// build or refresh, which reads the springs without advancing them)
     pub dt: f64,
+    /// evaluate the touching contacts on lanes where the laws allow it
+    /// ([`super::frictional_lanes`]; the same numbers as pair by pair)
+    pub lanes: bool,
 }
 
 /// ω × n̂ for the rotation components of dimension D (2-D: ω along z).

@@ -42,6 +42,8 @@ pub(super) struct Sums {
     pub(super) dpow: f64,
     pub(super) step_j: f64,
     pub(super) max_ov: f64,
+    /// touching contacts evaluated on lanes
+    pub(super) lane_contacts: u64,
 }
 
 /// A pair with no buffer slot (both bodies clean).
@@ -68,6 +70,15 @@ pub struct FrictionWorkspace<const D: usize> {
     dirty_q: Vec<u32>,
     /// (neighbour build, pairs, particles) the maps were made for
     made_for: Option<(u64, usize, usize)>,
+    /// touching contacts evaluated on lanes so far ([`super::frictional_lanes`])
+    pub(super) lane_contacts: u64,
+}
+
+impl<const D: usize> FrictionWorkspace<D> {
+    /// Touching contacts the lanes have evaluated so far (a work count).
+    pub fn lane_contacts(&self) -> u64 {
+        self.lane_contacts
+    }
 }
 
 impl<const D: usize> FrictionWorkspace<D> {

@@ -25,6 +25,7 @@ use super::frictional::{
     stored_energy, tangential,
 };
 use super::frictional_buffer::{DIRECT, FrictionWorkspace, PairOut, Sums, gather};
+use super::frictional_lanes::{chunk_on_lanes, lanes_fit};
 use super::{ContactRecord, ForceTotals};
 use crate::Particles;
 use crate::contact::LawKernel;
@@ -38,11 +39,11 @@ use crate::team::{Disjoint, Team};
 pub const CHUNK: usize = 4096;
 
 /// What a contact reads: positions, velocities, radii and spins of the particles.
-struct Bodies<'a, const D: usize> {
-    pos: &'a [Vec<f64>; D],
-    vel: &'a [Vec<f64>; D],
-    radius: &'a [f64],
-    omega: &'a [Vec<f64>; 3],
+pub(super) struct Bodies<'a, const D: usize> {
+    pub(super) pos: &'a [Vec<f64>; D],
+    pub(super) vel: &'a [Vec<f64>; D],
+    pub(super) radius: &'a [f64],
+    pub(super) omega: &'a [Vec<f64>; 3],
 }
 
 /// Overlap, normal force and tangential force of a chunk's pairs (when recording).
@@ -52,20 +53,210 @@ type RecordSlots<'a> = (&'a mut [f64], &'a mut [f64], &'a mut [[f64; 3]]);
 type SharedRecord = (Disjoint<f64>, Disjoint<f64>, Disjoint<[f64; 3]>);
 
 /// A chunk's writable share of the history (and record), indexed from `q0`.
-struct Slots<'a, const D: usize> {
-    q0: usize,
-    ft: &'a mut [[f64; D]],
-    a: &'a mut [f64],
-    g: &'a mut [[f64; D]],
+pub(super) struct Slots<'a, const D: usize> {
+    pub(super) q0: usize,
+    pub(super) ft: &'a mut [[f64; D]],
+    pub(super) a: &'a mut [f64],
+    pub(super) g: &'a mut [[f64; D]],
     /// overlap, normal force and tangential force per pair, when recording
-    rec: Option<RecordSlots<'a>>,
+    pub(super) rec: Option<RecordSlots<'a>>,
+}
+
+/// Separation of pair (i, j) under the minimum image, and its square: d = x_i − x_j [m].
+#[inline(always)]
+pub(super) fn separation<const D: usize>(
+    pos: &[Vec<f64>; D],
+    i: usize,
+    j: usize,
+    l: &[f64; D],
+    il: &[f64; D],
+) -> ([f64; D], f64) {
+    let mut d = [0.0; D];
+    let mut r2 = 0.0;
+    for c in 0..D {
+        let dc = min_image(pos[c][i] - pos[c][j], l[c], il[c]);
+        d[c] = dc;
+        r2 += dc * dc;
+    }
+    (d, r2)
+}
+
+/// Everything one touching contact reads, gathered from the particles, the list and the
+/// history (one value per lane in [`super::frictional_lanes`]).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct PairIn<const D: usize> {
+    /// x_i − x_j and its square [m, m²]
+    pub(super) d: [f64; D],
+    pub(super) r2: f64,
+    /// sum of radii, stiffness coefficient, tangential coefficient, damping coefficient
+    pub(super) rs: f64,
+    pub(super) k: f64,
+    pub(super) kt: f64,
+    pub(super) damp: f64,
+    /// the two radii [m]
+    pub(super) ri: f64,
+    pub(super) rj: f64,
+    /// velocities and spins of the two bodies
+    pub(super) vi: [f64; D],
+    pub(super) vj: [f64; D],
+    pub(super) wi: [f64; 3],
+    pub(super) wj: [f64; 3],
+    /// the history: spring force, contact measure, non-conservative force
+    pub(super) ft: [f64; D],
+    pub(super) a: f64,
+    pub(super) g: [f64; D],
+}
+
+/// What one touching contact gives: its action, its new history, its energies.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct PairMath<const D: usize> {
+    pub(super) out: PairOut<D>,
+    pub(super) ft: [f64; D],
+    pub(super) a: f64,
+    pub(super) g: [f64; D],
+    /// elastic energy, normal and tangential [J]
+    pub(super) energy: f64,
+    /// energy dissipated over the step [J]
+    pub(super) step_j: f64,
+    /// overlap [m], total normal force [N], total tangential force [N]
+    pub(super) delta: f64,
+    pub(super) fnt: f64,
+    pub(super) ftan: [f64; D],
+}
+
+/// The mechanics of one touching contact (r² < r_s²): the normal law, the tangential
+/// history, torques ([`super::frictional`]'s module docs); no rolling resistance. One
+/// function for the pair-by-pair loop and the lanes, so both give the same bits.
+/// `kind`/`kind_t`: the law tags of the normal and tangential calls; `line`, `q`: the
+/// list's line laws and the pair's index (read by the mixed kernel only).
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub(super) fn contact_math<const D: usize, L: LawKernel, const DAMP: bool>(
+    p: &PairIn<D>,
+    kind: u8,
+    kind_t: u8,
+    line: &[Option<crate::contact::line_log::LogLineContact>],
+    q: usize,
+    law: &L,
+    fr: &Friction,
+) -> PairMath<D> {
+    let r = p.r2.sqrt();
+    let delta = p.rs - r;
+    let nn: [f64; D] = std::array::from_fn(|c| p.d[c] / r);
+    let (fel, u) = law.elastic_in(kind, p.k, delta, line, q);
+    let (ri, rj) = (p.ri - 0.5 * delta, p.rj - 0.5 * delta);
+    let (wi, wj) = (p.wi, p.wj);
+    let w_sum = [
+        ri * wi[0] + rj * wj[0],
+        ri * wi[1] + rj * wj[1],
+        ri * wi[2] + rj * wj[2],
+    ];
+    let wxn = omega_cross(w_sum, &nn);
+    let v_rel: [f64; D] = std::array::from_fn(|c| p.vi[c] - p.vj[c] - wxn[c]);
+    // the velocity the spring and dashpot see (LAMMPS: the full radii)
+    let v_spring = match fr.arm {
+        VelocityArm::ContactPoint => v_rel,
+        VelocityArm::Radius => {
+            let (ai, aj) = (p.ri, p.rj);
+            let w = [0, 1, 2].map(|c| ai * wi[c] + aj * wj[c]);
+            let wxn = omega_cross(w, &nn);
+            std::array::from_fn(|c| p.vi[c] - p.vj[c] - wxn[c])
+        }
+    };
+    let (fnt, damp_t) = damped_normal::<D, L, DAMP>(law, kind, fel, p.damp, delta, &v_rel, &nn);
+    let (mut ft, mut a) = (p.ft, p.a);
+    let (ftan, ut, ut_old) = tangential(
+        law, &mut ft, &mut a, &nn, &v_spring, kind_t, p.kt, delta, fnt, damp_t, fr,
+    );
+    let g: [f64; D] = std::array::from_fn(|c| ftan[c] + (fnt - fel) * nn[c]);
+    let step_j = step_dissipation(&p.g, &g, &v_rel, ut, ut_old, fr.dt);
+    let f: [f64; D] = std::array::from_fn(|c| fnt * nn[c] + ftan[c]);
+    let tq = cross(&nn, &ftan);
+    let ti = [-ri * tq[0], -ri * tq[1], -ri * tq[2]];
+    let tj = [-rj * tq[0], -rj * tq[1], -rj * tq[2]];
+    PairMath {
+        out: PairOut { f, ti, tj },
+        ft,
+        a,
+        g,
+        energy: u + ut,
+        step_j,
+        delta,
+        fnt,
+        ftan,
+    }
+}
+
+/// A pair found apart (r² ≥ r_s²): a contact that opened during the step releases its
+/// spring's energy (G did the first half of the trapezoid's work), and its history is
+/// cleared.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub(super) fn apart<const D: usize, L: LawKernel>(
+    q: usize,
+    i: usize,
+    j: usize,
+    d: &[f64; D],
+    r2: f64,
+    rs: f64,
+    b: &Bodies<D>,
+    list: &PairList,
+    law: &L,
+    fr: &Friction,
+    s: &mut Slots<D>,
+    sums: &mut Sums,
+) {
+    let (vel, radius, rot) = (b.vel, b.radius, b.omega);
+    let k = q - s.q0;
+    if s.a[k] == 0.0 && s.rec.is_none() {
+        // apart at the last evaluation too (or never touched): the history is clear
+        // (a contact's measure a is > 0 while it touches, and is cleared with it)
+        debug_assert!(s.ft[k] == [0.0; D] && s.g[k] == [0.0; D]);
+        return;
+    }
+    if s.a[k] > 0.0 {
+        let kind = if L::MIXED { list.kind[q] } else { L::KIND };
+        let kt = list.kt.get(q).copied().unwrap_or(0.0);
+        let u_old = stored_energy(law, &s.ft[k], s.a[k], kind, kt);
+        let r = r2.sqrt();
+        let nn: [f64; D] = std::array::from_fn(|c| d[c] / r);
+        let (wi, wj) = (omega_of(rot, i), omega_of(rot, j));
+        let w_sum: [f64; 3] = std::array::from_fn(|c| radius[i] * wi[c] + radius[j] * wj[c]);
+        let wxn = omega_cross(w_sum, &nn);
+        let v_rel: [f64; D] = std::array::from_fn(|c| vel[c][i] - vel[c][j] - wxn[c]);
+        sums.step_j += step_dissipation(&s.g[k], &[0.0; D], &v_rel, 0.0, u_old, fr.dt);
+    }
+    s.ft[k] = [0.0; D];
+    s.a[k] = 0.0;
+    s.g[k] = [0.0; D];
+    if let Some((ov, f, t)) = s.rec.as_mut() {
+        ov[k] = rs - r2.sqrt();
+        f[k] = 0.0;
+        t[k] = [0.0; 3];
+    }
+}
+
+/// Books a touching contact's result: its history, the chunk's sums, the record.
+#[inline(always)]
+pub(super) fn book<const D: usize>(k: usize, m: &PairMath<D>, s: &mut Slots<D>, sums: &mut Sums) {
+    s.ft[k] = m.ft;
+    s.a[k] = m.a;
+    s.g[k] = m.g;
+    sums.step_j += m.step_j;
+    sums.energy += m.energy;
+    sums.max_ov = sums.max_ov.max(m.delta);
+    if let Some((ov, f, t)) = s.rec.as_mut() {
+        ov[k] = m.delta;
+        f[k] = m.fnt;
+        t[k] = std::array::from_fn(|c| if c < D { m.ftan[c] } else { 0.0 });
+    }
 }
 
 /// One pair `q` = (i, j): the normal law, the tangential history, torques and rolling
 /// resistance ([`super::frictional`]'s module docs). Returns its action if it touches.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn pair_contact<const D: usize, L: LawKernel, const DAMP: bool>(
+pub(super) fn pair_contact<const D: usize, L: LawKernel, const DAMP: bool>(
     q: usize,
     i: usize,
     j: usize,
@@ -80,98 +271,39 @@ fn pair_contact<const D: usize, L: LawKernel, const DAMP: bool>(
 ) -> Option<PairOut<D>> {
     let (pos, vel, radius, rot) = (b.pos, b.vel, b.radius, b.omega);
     let k = q - s.q0;
-    let mut d = [0.0; D];
-    let mut r2 = 0.0;
-    for c in 0..D {
-        let dc = min_image(pos[c][i] - pos[c][j], l[c], il[c]);
-        d[c] = dc;
-        r2 += dc * dc;
-    }
+    let (d, r2) = separation(pos, i, j, l, il);
     let rs = list.radius_sum(q, i, j, radius);
     if r2 >= rs * rs {
-        if s.a[k] > 0.0 {
-            // opened during the step: the spring's energy is released, and G did the first
-            // half of the trapezoid's work
-            let kind = if L::MIXED { list.kind[q] } else { L::KIND };
-            let kt = list.kt.get(q).copied().unwrap_or(0.0);
-            let u_old = stored_energy(law, &s.ft[k], s.a[k], kind, kt);
-            let r = r2.sqrt();
-            let nn: [f64; D] = std::array::from_fn(|c| d[c] / r);
-            let (wi, wj) = (omega_of(rot, i), omega_of(rot, j));
-            let w_sum: [f64; 3] = std::array::from_fn(|c| radius[i] * wi[c] + radius[j] * wj[c]);
-            let wxn = omega_cross(w_sum, &nn);
-            let v_rel: [f64; D] = std::array::from_fn(|c| vel[c][i] - vel[c][j] - wxn[c]);
-            sums.step_j += step_dissipation(&s.g[k], &[0.0; D], &v_rel, 0.0, u_old, fr.dt);
-        }
-        s.ft[k] = [0.0; D];
-        s.a[k] = 0.0;
-        s.g[k] = [0.0; D];
-        if let Some((ov, f, t)) = s.rec.as_mut() {
-            ov[k] = rs - r2.sqrt();
-            f[k] = 0.0;
-            t[k] = [0.0; 3];
-        }
+        apart(q, i, j, &d, r2, rs, b, list, law, fr, s, sums);
         return None;
     }
-    let r = r2.sqrt();
-    let delta = rs - r;
-    let nn: [f64; D] = std::array::from_fn(|c| d[c] / r);
     let kind = if L::MIXED { list.kind[q] } else { 0 };
     let kind_t = if L::MIXED { kind } else { L::KIND };
-    let (fel, u) = law.elastic_in(kind, list.stiffness(q, i, j, radius), delta, &list.line, q);
-    let (ri, rj) = (radius[i] - 0.5 * delta, radius[j] - 0.5 * delta);
     let (wi, wj) = (omega_of(rot, i), omega_of(rot, j));
-    let w_sum = [
-        ri * wi[0] + rj * wj[0],
-        ri * wi[1] + rj * wj[1],
-        ri * wi[2] + rj * wj[2],
-    ];
-    let wxn = omega_cross(w_sum, &nn);
-    let v_rel: [f64; D] = std::array::from_fn(|c| vel[c][i] - vel[c][j] - wxn[c]);
-    // the velocity the spring and dashpot see (LAMMPS: the full radii)
-    let v_spring = match fr.arm {
-        VelocityArm::ContactPoint => v_rel,
-        VelocityArm::Radius => {
-            let (ai, aj) = (radius[i], radius[j]);
-            let w = [0, 1, 2].map(|c| ai * wi[c] + aj * wj[c]);
-            let wxn = omega_cross(w, &nn);
-            std::array::from_fn(|c| vel[c][i] - vel[c][j] - wxn[c])
-        }
+    let input = PairIn {
+        d,
+        r2,
+        rs,
+        k: list.stiffness(q, i, j, radius),
+        kt: list.kt.get(q).copied().unwrap_or(0.0),
+        damp: if DAMP { list.damp[q] } else { 0.0 },
+        ri: radius[i],
+        rj: radius[j],
+        vi: std::array::from_fn(|c| vel[c][i]),
+        vj: std::array::from_fn(|c| vel[c][j]),
+        wi,
+        wj,
+        ft: s.ft[k],
+        a: s.a[k],
+        g: s.g[k],
     };
-    let damp = if DAMP { list.damp[q] } else { 0.0 };
-    let (fnt, damp_t) = damped_normal::<D, L, DAMP>(law, kind, fel, damp, delta, &v_rel, &nn);
-    let g_old = s.g[k];
-    let (ftan, ut, ut_old) = tangential(
-        law,
-        &mut s.ft[k],
-        &mut s.a[k],
-        &nn,
-        &v_spring,
-        kind_t,
-        list.kt.get(q).copied().unwrap_or(0.0),
-        delta,
-        fnt,
-        damp_t,
-        fr,
-    );
-    let g_new: [f64; D] = std::array::from_fn(|c| ftan[c] + (fnt - fel) * nn[c]);
-    sums.step_j += step_dissipation(&g_old, &g_new, &v_rel, ut, ut_old, fr.dt);
-    s.g[k] = g_new;
-    sums.energy += u + ut;
-    sums.max_ov = sums.max_ov.max(delta);
-    if let Some((ov, f, t)) = s.rec.as_mut() {
-        ov[k] = delta;
-        f[k] = fnt;
-        t[k] = std::array::from_fn(|c| if c < D { ftan[c] } else { 0.0 });
-    }
-    let f: [f64; D] = std::array::from_fn(|c| fnt * nn[c] + ftan[c]);
-    let tq = cross(&nn, &ftan);
-    let mut ti = [-ri * tq[0], -ri * tq[1], -ri * tq[2]];
-    let mut tj = [-rj * tq[0], -rj * tq[1], -rj * tq[2]];
+    let m = contact_math::<D, L, DAMP>(&input, kind, kind_t, &list.line, q, law, fr);
+    book(k, &m, s, sums);
+    let PairOut { f, mut ti, mut tj } = m.out;
     if let Some(roll) = &fr.rolling {
         let r_star = radius[i] * radius[j] / (radius[i] + radius[j]);
         let w_rel = [wi[0] - wj[0], wi[1] - wj[1], wi[2] - wj[2]];
-        let tr = rolling_torque(roll, w_rel, r_star, fnt);
+        let tr = rolling_torque(roll, w_rel, r_star, m.fnt);
         for c in 0..3 {
             ti[c] += tr[c];
             tj[c] -= tr[c];
@@ -195,6 +327,8 @@ struct Chunks<'a, const D: usize, L> {
     g: Disjoint<[f64; D]>,
     rec: Option<SharedRecord>,
     sums: Disjoint<Sums>,
+    /// the touching contacts on lanes ([`super::frictional_lanes`])
+    lanes: bool,
 }
 
 impl<const D: usize, L: LawKernel> Chunks<'_, D, L> {
@@ -224,6 +358,15 @@ impl<const D: usize, L: LawKernel> Chunks<'_, D, L> {
             }
         };
         let mut sum = Sums::default();
+        if self.lanes {
+            let n = chunk_on_lanes::<D, L, DAMP, F>(
+                a, e, &self.b, list, self.l, self.il, self.law, self.fr, &mut s, &mut sum, act,
+            );
+            sum.lane_contacts = n;
+            // SAFETY: as above
+            unsafe { self.sums.range(k, k + 1)[0] = sum };
+            return;
+        }
         for i in a..e {
             for q in list.start[i] as usize..list.start[i + 1] as usize {
                 let j = list.j[q] as usize;
@@ -281,7 +424,15 @@ pub fn pair_forces_frictional<const D: usize, L: LawKernel, const DAMP: bool, co
         ws.plan(list, n, build);
     }
     let Rotation { omega, torque, .. } = rot;
+    let lanes = fr.lanes
+        && (D == 2 || D == 3)
+        && L::LANES
+        && !L::MIXED
+        && !RECORD
+        && fr.rolling.is_none()
+        && lanes_fit::<D>(list, DAMP, omega, n);
     let run = Chunks {
+        lanes,
         n,
         b: Bodies {
             pos,
@@ -373,7 +524,9 @@ pub fn pair_forces_frictional<const D: usize, L: LawKernel, const DAMP: bool, co
         s.dpow += c.dpow;
         s.step_j += c.step_j;
         s.max_ov = s.max_ov.max(c.max_ov);
+        s.lane_contacts += c.lane_contacts;
     }
+    ws.lane_contacts += s.lane_contacts;
     tot.elastic_energy_j += s.energy;
     tot.damping_power_w += s.dpow;
     tot.dissipated_step_j += s.step_j;

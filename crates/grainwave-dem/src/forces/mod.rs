@@ -6,6 +6,7 @@ mod chain;
 pub mod dense;
 pub mod frictional;
 pub mod frictional_buffer;
+mod frictional_lanes;
 pub mod frictional_pairs;
 pub mod simd;
 

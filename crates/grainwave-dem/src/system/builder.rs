@@ -376,6 +376,7 @@ impl<const D: usize> SystemBuilder<D> {
             numerical_damping: nd,
             history: laws.tangential().is_active().then(History::default),
             friction_ws: Default::default(),
+            frictional_lanes: true,
             wall_history: if laws.tangential().is_active() {
                 vec![History::default(); nwalls]
             } else {

@@ -207,6 +207,7 @@ impl<const D: usize> System<D> {
                 == crate::contact::damping::DampingRule::LammpsTsuji,
             // outside a step the springs are not advanced (compute_setup_forces)
             dt: if self.setup_forces { 0.0 } else { self.dt },
+            lanes: self.frictional_lanes,
         };
         let lists = &self.neighbors;
         let mut no_history = frictional::History::default();

@@ -98,6 +98,8 @@ pub struct System<const D: usize> {
     wall_history: Vec<History<D>>,
     /// scratch of the threaded frictional pair loop
     friction_ws: crate::forces::frictional_buffer::FrictionWorkspace<D>,
+    /// the frictional loop evaluates touching contacts on vector lanes where it can
+    frictional_lanes: bool,
     /// frictionless damped contacts: each pair's dashpot force of the last step (`g` only)
     dashpot: History<D>,
     /// the same per wall candidate
@@ -137,6 +139,20 @@ impl<const D: usize> System<D> {
             1
         };
         self.team.get(t)
+    }
+
+    /// Chooses whether the frictional pair loop evaluates its touching contacts on vector
+    /// lanes where the laws allow it (on by default; off: pair by pair). Both give the same
+    /// numbers to the bit (`forces::frictional_lanes`); the switch is for comparisons and
+    /// benchmarks.
+    pub fn set_frictional_lanes(&mut self, on: bool) {
+        self.frictional_lanes = on;
+    }
+
+    /// Touching frictional contacts evaluated on vector lanes so far, over every force
+    /// evaluation of this system (a work count: 0 when the pair-by-pair loop ran).
+    pub fn frictional_lane_contacts(&self) -> u64 {
+        self.friction_ws.lane_contacts()
     }
 
     /// The contact laws.

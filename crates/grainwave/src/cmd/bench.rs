@@ -89,6 +89,10 @@ pub struct PackingArgs {
     /// restitution e) or lammps_tsuji (LAMMPS's damping tsuji α(e), to match its decks)
     #[arg(long, default_value = "calibrated", value_parser = damping_rule)]
     pub damping_rule: grainwave_dem::contact::damping::DampingRule,
+    /// evaluate the frictional contacts pair by pair instead of on vector lanes (the same
+    /// numbers to the bit; for comparing the two loops)
+    #[arg(long)]
+    pub pair_by_pair: bool,
     /// print JSON
     #[arg(long)]
     pub json: bool,
@@ -182,6 +186,7 @@ fn packing(a: PackingArgs) -> miette::Result<()> {
         rolling_friction: a.rolling,
         velocity_arm: a.velocity_arm,
         damping_rule: a.damping_rule,
+        pair_by_pair: a.pair_by_pair,
     };
     opt.validate().map_err(|m| miette::miette!("{m}"))?;
     let pool = rayon::ThreadPoolBuilder::new()
@@ -240,6 +245,17 @@ fn packing(a: PackingArgs) -> miette::Result<()> {
         println!("  CPU time              {c:.3} s  ({pc:.4e} particle-steps per CPU-second per thread)");
     }
     println!("  neighbour rebuilds    {}", r.neighbor_rebuilds);
+    if opt.friction != 0.0 {
+        println!(
+            "  frictional loop       {} ({} contacts on lanes)",
+            if a.pair_by_pair {
+                "pair by pair"
+            } else {
+                "vector lanes"
+            },
+            r.frictional_lane_contacts
+        );
+    }
     println!(
         "  kinetic energy        {:.8e} J translational (initial {:.8e} J), {:.8e} J rotational",
         r.kinetic_energy_j, r.kinetic_energy_initial_j, r.rotational_energy_j
