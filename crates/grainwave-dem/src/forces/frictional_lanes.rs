@@ -427,3 +427,163 @@ where
     w.finish::<DAMP, F>(&mut act);
     w.contacts
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::NormalModel;
+    use crate::contact::hertz::HertzKernel;
+    use crate::contact::tangential::{TangentialModel, VelocityArm};
+    use crate::{Material, Shape, SimBox, Species, SystemBuilder};
+
+    /// A small sheared lattice of touching Hertz–Mindlin spheres with spins, run a few steps
+    /// so the springs are loaded.
+    fn loaded() -> crate::System<3> {
+        let mut b = SystemBuilder::<3>::new();
+        let s = b.add_species(Species {
+            name: "glass".into(),
+            shape: Shape::Sphere,
+            material: Material {
+                young_modulus_pa: 63e9,
+                poisson_ratio: 0.23,
+                density_kg_m3: 2500.0,
+            },
+        });
+        let (n, a) = (6, 2.999e-3);
+        let mut x = 0u64;
+        let mut rnd = || {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((x >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        };
+        for i in 0..n {
+            for j in 0..n {
+                for k in 0..n {
+                    let p = [i, j, k].map(|c| c as f64 * a);
+                    let v = [rnd(), rnd(), rnd()].map(|c| 0.3 * c);
+                    b.add_particle(p, v, 1.5e-3 * (1.0 + 1e-4 * rnd()), s, None);
+                }
+            }
+        }
+        b.simbox(SimBox::new([0.0; 3], [n as f64 * a; 3], [true; 3]).unwrap())
+            .contact(NormalModel::Hertz, 0.7)
+            .tangential(
+                TangentialModel::Mindlin {
+                    friction: 0.3,
+                    damping_ratio: 0.4,
+                },
+                None,
+            )
+            .dt(1e-8);
+        let mut sys = b.build().unwrap();
+        for _ in 0..50 {
+            sys.step().unwrap();
+        }
+        sys
+    }
+
+    /// Every instruction set this CPU has gives the baseline's bits on every lane.
+    #[test]
+    fn every_instruction_set_gives_the_same_bits() {
+        let sys = loaded();
+        let p = &sys.particles;
+        let rot = p.rot.as_ref().unwrap();
+        let list = &sys.neighbors().pairs;
+        let h = sys.tangential_history().unwrap();
+        let b = Bodies {
+            pos: &p.pos,
+            vel: &p.vel,
+            radius: &p.radius,
+            omega: &rot.omega,
+        };
+        assert!(lanes_fit::<3>(list, true, b.omega, p.len()));
+        let src = Sources {
+            b: &b,
+            list,
+            k_radii: list.hertz_scale(),
+            k_per_pair: list.uniform_stiffness().is_none() && list.hertz_scale().is_none(),
+            k_shared: list.uniform_stiffness().unwrap_or(0.0),
+            l: sys.simbox.periodic_lengths(),
+            il: sys.simbox.inverse_periodic_lengths(),
+        };
+        let fr = Friction {
+            mu: 0.3,
+            damping_ratio: 0.4,
+            rolling: None,
+            arm: VelocityArm::ContactPoint,
+            spring_keeps_dashpot: false,
+            dt: 1e-8,
+            lanes: true,
+        };
+        let mut variants: Vec<(&str, Evaluate<3, HertzKernel>)> =
+            vec![("baseline", evaluate_baseline::<3, HertzKernel, true>)];
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx2") {
+                variants.push(("avx2", evaluate_avx2::<3, HertzKernel, true>));
+            }
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512dq")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+            {
+                variants.push(("avx512", evaluate_avx512::<3, HertzKernel, true>));
+            }
+        }
+        let owner: Vec<usize> = (0..p.len())
+            .flat_map(|i| (list.start[i]..list.start[i + 1]).map(move |_| i))
+            .collect();
+        let mut loaded_lanes = 0;
+        for q in (0..list.len() - LANES).step_by(LANES) {
+            let blk = Block {
+                q,
+                i: std::array::from_fn(|l| owner[q + l]),
+                j: std::array::from_fn(|l| list.j[q + l] as usize),
+            };
+            let hist = (&h.ft[q..q + LANES], &h.a[q..q + LANES], &h.g[q..q + LANES]);
+            let mut out: Vec<Results<3>> = Vec::new();
+            for (_, f) in &variants {
+                let mut o = Results::default();
+                // SAFETY: the indices come from the list; each instruction set was detected
+                unsafe { f(&blk, &src, hist, &HertzKernel, &fr, &mut o) };
+                out.push(o);
+            }
+            loaded_lanes += (0..LANES)
+                .filter(|&l| out[0].touch[l] && out[0].ft[0][l] != 0.0)
+                .count();
+            let bits = |o: &Results<3>| -> Vec<u64> {
+                o.ft.iter()
+                    .chain(&o.g)
+                    .chain(&o.f)
+                    .chain(&o.ti)
+                    .chain(&o.tj)
+                    .flatten()
+                    .chain(&o.a)
+                    .chain(&o.energy)
+                    .chain(&o.step_j)
+                    .chain(&o.delta)
+                    .map(|x| x.to_bits())
+                    .collect()
+            };
+            for (k, (name, _)) in variants.iter().enumerate().skip(1) {
+                assert_eq!(out[k].touch, out[0].touch, "{name}: contact test, block at {q}");
+                for l in (0..LANES).filter(|&l| out[0].touch[l]) {
+                    let (x, y) = (bits(&out[0]), bits(&out[k]));
+                    let per = x.len() / LANES;
+                    for m in 0..per {
+                        assert_eq!(
+                            x[m * LANES + l],
+                            y[m * LANES + l],
+                            "{name}: lane {l} of block {q}"
+                        );
+                    }
+                }
+            }
+        }
+        println!(
+            "instruction sets compared: {:?}",
+            variants.iter().map(|v| v.0).collect::<Vec<_>>()
+        );
+        assert!(loaded_lanes > 100, "{loaded_lanes} lanes with a loaded spring");
+    }
+}
