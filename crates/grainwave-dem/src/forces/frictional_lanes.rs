@@ -1,28 +1,30 @@
-//! The frictional pair loop on lanes: the touching contacts of a chunk are evaluated
-//! [`LANES`] at a time, side by side in vector registers, with the same numbers to the bit
-//! as the pair-by-pair loop.
+//! The frictional pair loop on lanes: the contacts of a chunk are evaluated [`LANES`] at a
+//! time, side by side in vector registers, with the same numbers to the bit as the
+//! pair-by-pair loop.
 //!
 //! One frictional contact is a long chain of dependent operations (about 230 flops with 5
 //! square roots and 6 divisions, [`super::frictional_pairs::contact_math`]): pair by pair
 //! the core waits on the latency of each root and division (170–200 cycles per pair on the
 //! AMD EPYC of `docs/performance.md`). Across pairs the chains are independent, so the loop
-//! here walks the chunk's pairs in list order, tests each for contact (the separation and
-//! sum of radii, as the one-pair loop does), gathers the touching ones into a block of
-//! one array per quantity ([`Block`]) and evaluates the block with `contact_math` on each
-//! lane: the compiler turns that loop over lanes into vector instructions (AVX-512 or AVX2
-//! where the CPU has them, chosen at run time; two lanes of SSE2 otherwise), the branches of
-//! the Coulomb cap and the history's rescaling into selects.
+//! here walks the chunk's pairs in list order in blocks of [`LANES`] consecutive pairs
+//! ([`Block`]) and evaluates each block on lanes: the contact test (the separation and sum of
+//! radii, as the one-pair loop), then `contact_math` on every lane, the bodies gathered by
+//! index, the pairs' coefficients and history read from consecutive slots. The compiler
+//! turns that loop over lanes into vector instructions (AVX-512 or AVX2 where the CPU has
+//! them, chosen at run time; two lanes of SSE2 otherwise), the branches of the Coulomb cap
+//! and the history's rescaling into selects. A chunk's last, partial block goes pair by pair.
 //!
-//! The results are then booked in list order, pairs found apart included ([`apart`]), so the
-//! history, the chunk's sums and the actions handed on come in the order, and with the
-//! bits, of the pair-by-pair loop: every lane runs the same IEEE operations in the same order
-//! (no fused multiply–adds: Rust does not contract `a * b + c`), and a square root or a
-//! division is correctly rounded in every instruction set. `tests/frictional_threads.rs`
-//! compares the two loops bit for bit.
+//! The results are then booked in list order, touching pairs from their lane (history,
+//! sums, action), pairs found apart by [`apart`], so the history, the chunk's sums and the
+//! actions handed on come in the order, and with the bits, of the pair-by-pair loop: every
+//! lane runs the same IEEE operations in the same order (no fused multiply–adds: Rust does
+//! not contract `a * b + c`), and a square root or a division is correctly rounded in every
+//! instruction set. `tests/frictional_threads.rs` compares the two loops bit for bit, and
+//! the unit test below the instruction sets.
 //!
 //! Used for one uniform law with [`crate::contact::LawKernel::LANES`] (linear, Hertz), in
-//! 2-D and 3-D, without rolling resistance and without per-contact recording; the other
-//! cases take the pair-by-pair loop.
+//! 2-D and 3-D, without rolling resistance and without per-contact recording, on lists that
+//! [`lanes_fit`]; the other cases take the pair-by-pair loop.
 use super::frictional::Friction;
 use super::frictional_buffer::{PairOut, Sums};
 use super::frictional_pairs::{Bodies, PairIn, Slots, apart, contact_math, pair_contact, separation};
