@@ -188,6 +188,11 @@ impl PackingOptions {
                 self.damping_rule.name()
             ));
         }
+        if self.friction == 0.0 && self.pair_by_pair {
+            return Err(
+                "--pair-by-pair chooses the loop of frictional contacts: give --friction > 0 too".into(),
+            );
+        }
         if self.friction == 0.0 && (self.tangential_damping_ratio != 0.0 || self.rolling_friction != 0.0) {
             return Err(
                 "--tangential-damping and --rolling act through the tangential law: give --friction > 0 too"

@@ -194,11 +194,43 @@ fn frictional_and_damped_packings_balance_energy() {
         );
     }
 
-    // the human-readable report names the contact
+    // the vector lanes and the pair-by-pair loop: the same numbers to the last bit, and the
+    // work count says which ran
+    let lanes = bench(&[
+        "--friction",
+        "0.5",
+        "--restitution",
+        "0.8",
+        "--tangential-damping",
+        "0.5",
+    ]);
+    let pairs = bench(&[
+        "--friction",
+        "0.5",
+        "--restitution",
+        "0.8",
+        "--tangential-damping",
+        "0.5",
+        "--pair-by-pair",
+    ]);
+    assert!(num(&lanes, "frictional_lane_contacts") > 0.0, "{lanes}");
+    assert_eq!(num(&pairs, "frictional_lane_contacts"), 0.0, "{pairs}");
+    for key in [
+        "kinetic_energy_j",
+        "rotational_energy_j",
+        "elastic_energy_j",
+        "dissipated_energy_j",
+    ] {
+        let (a, b) = (num(&lanes, key), num(&pairs, key));
+        assert_eq!(a.to_bits(), b.to_bits(), "{key}: {a} on lanes, {b} pair by pair");
+    }
+
+    // the human-readable report names the contact and the loop
     let o = run(&["bench", "packing", f, "--steps", "10", "--friction", "0.3"]);
     assert!(o.status.success(), "{}", text(&o));
     assert!(text(&o).contains("Mindlin μ = 0.3"), "{}", text(&o));
     assert!(text(&o).contains("rotational"), "{}", text(&o));
+    assert!(text(&o).contains("vector lanes"), "{}", text(&o));
 
     for (args, want) in [
         (&["--tangential-damping", "0.5"][..], "--friction"),
@@ -209,6 +241,7 @@ fn frictional_and_damped_packings_balance_energy() {
         (&["--velocity-arm", "centre"][..], "contact_point"),
         (&["--damping-rule", "lammps"][..], "lammps_tsuji"),
         (&["--damping-rule", "lammps_tsuji"][..], "--restitution"),
+        (&["--pair-by-pair"][..], "--friction"),
     ] {
         let mut a = vec!["bench", "packing", f, "--steps", "10"];
         a.extend_from_slice(args);
