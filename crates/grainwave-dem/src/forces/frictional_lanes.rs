@@ -47,7 +47,7 @@ struct Block {
 struct Sources<'a, const D: usize> {
     b: &'a Bodies<'a, D>,
     list: &'a PairList,
-    /// C of the stiffness C√R*, when it follows from the radii; else per pair (`list.k`)
+    /// C of the stiffness C√R*, when it follows from the radii; else per pair (`PairList::stiffnesses`)
     /// or shared by all
     k_radii: Option<f64>,
     k_per_pair: bool,
@@ -56,8 +56,8 @@ struct Sources<'a, const D: usize> {
     il: [f64; D],
 }
 
-/// The results of a block that the walk books in order, one array per quantity (the new
-/// history goes straight into the chunk's slots).
+/// The results of a block, one array per quantity, that the walk books in list order (the
+/// new history of the touching pairs included).
 #[derive(Clone, Copy)]
 struct Results<const D: usize> {
     /// r² < r_s²: the pair touches
@@ -104,9 +104,9 @@ impl<const D: usize> Results<D> {
 }
 
 /// The contact test and `contact_math` on every lane of `blk` (module docs): the bodies
-/// gathered by index, the pairs' coefficients and history read from consecutive slots; a
-/// touching pair's new history is written back (an apart pair's is left for [`apart`]), its
-/// action, energies and overlap go to `o`.
+/// gathered by index, the pairs' coefficients and history read from consecutive slots; each
+/// lane's contact test, new history, action, energies and overlap go to `o` (a lane apart
+/// computes numbers that the walk ignores: [`apart`] books it).
 ///
 /// # Safety
 /// `blk.i`, `blk.j` index the bodies; `hist` is the history of pairs `blk.q..blk.q + LANES`
