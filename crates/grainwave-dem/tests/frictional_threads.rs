@@ -1,6 +1,7 @@
 //! The frictional pair loop on a team of threads: the same numbers to the bit on one, two
 //! and three threads (forces, torques, spins, tangential springs, energies), in 3-D and
-//! 2-D, with damping and rolling resistance, across neighbour-list rebuilds.
+//! 2-D, with damping and rolling resistance, across neighbour-list rebuilds; and the vector
+//! lanes of the frictional loop against its pair-by-pair loop, to the bit.
 use grainwave_dem::contact::damping::DampingRule;
 use grainwave_dem::contact::tangential::{Rolling, TangentialModel, VelocityArm};
 use grainwave_dem::contact::{LinearStiffness, NormalModel};
