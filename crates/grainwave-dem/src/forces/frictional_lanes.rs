@@ -27,7 +27,9 @@
 //! [`lanes_fit`]; the other cases take the pair-by-pair loop.
 use super::frictional::Friction;
 use super::frictional_buffer::{PairOut, Sums};
-use super::frictional_pairs::{Bodies, PairIn, Slots, apart, contact_math, pair_contact, separation};
+use super::frictional_pairs::{
+    Bodies, PairIn, PairMath, Slots, apart, book, contact_math, pair_contact, separation,
+};
 use crate::contact::LawKernel;
 use crate::neighbor::PairList;
 use crate::simbox::min_image;
@@ -92,13 +94,24 @@ impl<const D: usize> Default for Results<D> {
 }
 
 impl<const D: usize> Results<D> {
-    /// Lane `l`'s action on its two bodies.
+    /// Lane `l` as the one-pair loop's result, for [`book`].
     #[inline(always)]
-    fn action(&self, l: usize) -> PairOut<D> {
-        PairOut {
-            f: std::array::from_fn(|c| self.f[c][l]),
-            ti: std::array::from_fn(|c| self.ti[c][l]),
-            tj: std::array::from_fn(|c| self.tj[c][l]),
+    fn lane(&self, l: usize) -> PairMath<D> {
+        PairMath {
+            out: PairOut {
+                f: std::array::from_fn(|c| self.f[c][l]),
+                ti: std::array::from_fn(|c| self.ti[c][l]),
+                tj: std::array::from_fn(|c| self.tj[c][l]),
+            },
+            ft: std::array::from_fn(|c| self.ft[c][l]),
+            a: self.a[l],
+            g: std::array::from_fn(|c| self.g[c][l]),
+            energy: self.energy[l],
+            step_j: self.step_j[l],
+            delta: self.delta[l],
+            // read by `book` only while recording, when the lanes do not run
+            fnt: 0.0,
+            ftan: [0.0; D],
         }
     }
 }
@@ -205,54 +218,32 @@ type History<'a, const D: usize> = (&'a [[f64; D]], &'a [f64], &'a [[f64; D]]);
 type Evaluate<const D: usize, L> =
     for<'a> unsafe fn(&Block, &Sources<D>, History<'a, D>, &L, &Friction, &mut Results<D>);
 
-/// [`evaluate`] compiled for AVX-512.
-///
-/// # Safety
-/// As [`evaluate`], on a CPU with AVX-512F/DQ/VL.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx512dq,avx512vl,avx2")]
-unsafe fn evaluate_avx512<const D: usize, L: LawKernel, const DAMP: bool>(
-    blk: &Block,
-    src: &Sources<D>,
-    hist: History<D>,
-    law: &L,
-    fr: &Friction,
-    o: &mut Results<D>,
-) {
-    unsafe { evaluate::<D, L, DAMP>(blk, src, hist, law, fr, o) }
+/// [`evaluate`] compiled for one instruction set: `$name`, with `$features` enabled (the
+/// same source; only the instructions differ).
+macro_rules! evaluate_for {
+    ($name:ident, $doc:literal $(, $features:literal)?) => {
+        #[doc = concat!("[`evaluate`] compiled for ", $doc, ".")]
+        ///
+        /// # Safety
+        /// As [`evaluate`], on a CPU with these instructions.
+        $(#[cfg(target_arch = "x86_64")]
+        #[target_feature(enable = $features)])?
+        unsafe fn $name<const D: usize, L: LawKernel, const DAMP: bool>(
+            blk: &Block,
+            src: &Sources<D>,
+            hist: History<D>,
+            law: &L,
+            fr: &Friction,
+            o: &mut Results<D>,
+        ) {
+            unsafe { evaluate::<D, L, DAMP>(blk, src, hist, law, fr, o) }
+        }
+    };
 }
 
-/// [`evaluate`] compiled for AVX2.
-///
-/// # Safety
-/// As [`evaluate`], on a CPU with AVX2.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn evaluate_avx2<const D: usize, L: LawKernel, const DAMP: bool>(
-    blk: &Block,
-    src: &Sources<D>,
-    hist: History<D>,
-    law: &L,
-    fr: &Friction,
-    o: &mut Results<D>,
-) {
-    unsafe { evaluate::<D, L, DAMP>(blk, src, hist, law, fr, o) }
-}
-
-/// [`evaluate`] for the build's baseline instruction set.
-///
-/// # Safety
-/// As [`evaluate`].
-unsafe fn evaluate_baseline<const D: usize, L: LawKernel, const DAMP: bool>(
-    blk: &Block,
-    src: &Sources<D>,
-    hist: History<D>,
-    law: &L,
-    fr: &Friction,
-    o: &mut Results<D>,
-) {
-    unsafe { evaluate::<D, L, DAMP>(blk, src, hist, law, fr, o) }
-}
+evaluate_for!(evaluate_avx512, "AVX-512", "avx512f,avx512dq,avx512vl,avx2");
+evaluate_for!(evaluate_avx2, "AVX2", "avx2");
+evaluate_for!(evaluate_baseline, "the build's baseline instruction set");
 
 /// The widest [`evaluate`] this CPU runs.
 fn pick<const D: usize, L: LawKernel, const DAMP: bool>() -> Evaluate<D, L> {
@@ -325,15 +316,9 @@ impl<const D: usize, L: LawKernel> Walk<'_, '_, D, L> {
         for l in 0..LANES {
             let (q, i, j) = (self.block.q + l, self.block.i[l], self.block.j[l]);
             if r.touch[l] {
-                // `book`, in its order
-                let k = q - self.s.q0;
-                self.s.ft[k] = std::array::from_fn(|c| r.ft[c][l]);
-                self.s.a[k] = r.a[l];
-                self.s.g[k] = std::array::from_fn(|c| r.g[c][l]);
-                self.sums.step_j += r.step_j[l];
-                self.sums.energy += r.energy[l];
-                self.sums.max_ov = self.sums.max_ov.max(r.delta[l]);
-                act(q, i, j, r.action(l));
+                let m = r.lane(l);
+                book(q - self.s.q0, &m, self.s, self.sums);
+                act(q, i, j, m.out);
                 self.contacts += 1;
             } else if self.s.a[q - self.s.q0] != 0.0 {
                 let (b, list) = (self.src.b, self.src.list);
