@@ -90,6 +90,9 @@ scancel --full --signal=TERM "${job}_0"
 for _ in $(seq 60); do [[ "$(state_of killed 0)" == interrupted ]] && break; sleep 0.5; done
 [[ "$(state_of killed 0)" == interrupted ]] || fail "variant 0 is $(state_of killed 0), not interrupted"
 [[ ! -e killed/runs/0000/summary.json ]] || fail "a killed task left summary.json"
+# Slurm drops the job from its queue (the status turns "interrupted") while the task may still
+# be removing its staging folder after the signal: give it up to 10 s, then it must be gone
+for _ in $(seq 20); do ls -a killed/runs | grep -q partial || break; sleep 0.5; done
 ls -a killed/runs | grep -q partial && fail "a killed task left its unfinished folder"
 [[ -f killed/checkpoints/0000.npz ]] || fail "the checkpoint did not survive"
 wait_sweep killed
