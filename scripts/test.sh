@@ -18,7 +18,10 @@
 # Slurm part (scripts/slurm-test.sh: root, Debian's slurm-wlm and munge) is skipped with a
 # warning without them, unless GRAINWAVE_REQUIRE_SLURM=1 (CI installs them). The dashboard's
 # browser tests (crates/grainwave/tests/dashboard_browser.rs: Debian's chromium, headless)
-# pass with a warning here without chromium, unless GRAINWAVE_REQUIRE_BROWSER=1 (CI).
+# pass with a warning here without chromium, unless GRAINWAVE_REQUIRE_BROWSER=1 (CI). The
+# decomposed runs on 2 and 3 MPI ranks (crates/grainwave-mpi, feature `mpi`: Debian's
+# openmpi-bin, libopenmpi-dev and libclang-dev) are skipped with a warning without them,
+# unless GRAINWAVE_REQUIRE_MPI=1 (CI installs them).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -40,6 +43,20 @@ slurm_part() {
   fi
   scripts/slurm-test.sh target/release/grainwave
 }
+mpi_part() {
+  echo "== cargo test -p grainwave-mpi --features mpi (mpirun -np 2 and 3)"
+  if ! command -v mpirun >/dev/null 2>&1 || ! command -v mpicc >/dev/null 2>&1 \
+    || ! ls /usr/lib/llvm-*/lib/libclang*.so* >/dev/null 2>&1; then
+    if [ "${GRAINWAVE_REQUIRE_MPI:-0}" = 1 ]; then
+      echo "error: the MPI tests need mpirun, mpicc and libclang (apt-get install -y openmpi-bin libopenmpi-dev libclang-dev), and GRAINWAVE_REQUIRE_MPI=1" >&2
+      exit 1
+    fi
+    echo "warning: no mpirun/mpicc/libclang: the MPI tests were NOT run (apt-get install -y openmpi-bin libopenmpi-dev libclang-dev)" >&2
+    return 0
+  fi
+  cargo test --locked --release -p grainwave-mpi --features mpi
+}
+
 if [ "$what" = --slurm ]; then
   cargo build --release --locked -p grainwave
   slurm_part
@@ -56,6 +73,7 @@ if [ "$what" != --python ]; then
     echo "warning: no chromium: the dashboard's browser tests will NOT run (apt-get install -y chromium)" >&2
   fi
   cargo test --workspace --locked --release
+  mpi_part
   # files over ~600 lines and functions over ~150 need their reason in docs/developing.md
   if command -v python3 >/dev/null 2>&1; then
     echo "== scripts/sizes.py --check"

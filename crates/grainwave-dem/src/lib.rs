@@ -17,6 +17,7 @@
 
 pub mod chain;
 pub mod contact;
+pub mod domain;
 pub mod error;
 pub mod forces;
 pub mod gravity;
@@ -41,5 +42,8 @@ pub use material::Material;
 pub use particles::Particles;
 pub use simbox::SimBox;
 pub use species::{Shape, Species};
-pub use system::{CHECKPOINT_FORMAT, Checkpoint, CheckpointArray, ContactTimescales, System, SystemBuilder};
+pub use system::{
+    CHECKPOINT_FORMAT, Checkpoint, CheckpointArray, ContactHandover, ContactState, ContactTimescales, System,
+    SystemBuilder,
+};
 pub use walls::{Servo, Wall, WallMotion};

@@ -317,7 +317,7 @@ impl<const D: usize, L: LawKernel> Walk<'_, '_, D, L> {
             let (q, i, j) = (self.block.q + l, self.block.i[l], self.block.j[l]);
             if r.touch[l] {
                 let m = r.lane(l);
-                book(q - self.s.q0, &m, self.s, self.sums);
+                book(q - self.s.q0, &m, self.src.list.share(j), self.s, self.sums);
                 act(q, i, j, m.out);
                 self.contacts += 1;
             } else if self.s.a[q - self.s.q0] != 0.0 {

@@ -224,7 +224,7 @@ pub(super) fn apart<const D: usize, L: LawKernel>(
         let w_sum: [f64; 3] = std::array::from_fn(|c| radius[i] * wi[c] + radius[j] * wj[c]);
         let wxn = omega_cross(w_sum, &nn);
         let v_rel: [f64; D] = std::array::from_fn(|c| vel[c][i] - vel[c][j] - wxn[c]);
-        sums.step_j += step_dissipation(&s.g[k], &[0.0; D], &v_rel, 0.0, u_old, fr.dt);
+        sums.step_j += list.share(j) * step_dissipation(&s.g[k], &[0.0; D], &v_rel, 0.0, u_old, fr.dt);
     }
     s.ft[k] = [0.0; D];
     s.a[k] = 0.0;
@@ -238,12 +238,12 @@ pub(super) fn apart<const D: usize, L: LawKernel>(
 
 /// Books a touching contact's result: its history, the chunk's sums, the record.
 #[inline(always)]
-pub(super) fn book<const D: usize>(k: usize, m: &PairMath<D>, s: &mut Slots<D>, sums: &mut Sums) {
+pub(super) fn book<const D: usize>(k: usize, m: &PairMath<D>, share: f64, s: &mut Slots<D>, sums: &mut Sums) {
     s.ft[k] = m.ft;
     s.a[k] = m.a;
     s.g[k] = m.g;
-    sums.step_j += m.step_j;
-    sums.energy += m.energy;
+    sums.step_j += share * m.step_j;
+    sums.energy += share * m.energy;
     sums.max_ov = sums.max_ov.max(m.delta);
     if let Some((ov, f, t)) = s.rec.as_mut() {
         ov[k] = m.delta;
@@ -298,7 +298,7 @@ pub(super) fn pair_contact<const D: usize, L: LawKernel, const DAMP: bool>(
         g: s.g[k],
     };
     let m = contact_math::<D, L, DAMP>(&input, kind, kind_t, &list.line, q, law, fr);
-    book(k, &m, s, sums);
+    book(k, &m, list.share(j), s, sums);
     let PairOut { f, mut ti, mut tj } = m.out;
     if let Some(roll) = &fr.rolling {
         let r_star = radius[i] * radius[j] / (radius[i] + radius[j]);
@@ -307,7 +307,7 @@ pub(super) fn pair_contact<const D: usize, L: LawKernel, const DAMP: bool>(
         for c in 0..3 {
             ti[c] += tr[c];
             tj[c] -= tr[c];
-            sums.dpow -= tr[c] * w_rel[c];
+            sums.dpow -= list.share(j) * tr[c] * w_rel[c];
         }
     }
     Some(PairOut { f, ti, tj })

@@ -123,7 +123,7 @@ pub fn pair_forces<const D: usize, L: LawKernel, const DAMP: bool, const RECORD:
                 if DAMP && dash.g[q] != [0.0; D] {
                     // opened during the step: the first half of the trapezoid
                     let v_rel: [f64; D] = std::array::from_fn(|c| vi[c] - vel[c][j]);
-                    step_j += dashpot_step(&dash.g[q], &[0.0; D], &v_rel, dt);
+                    step_j += list.share(j) * dashpot_step(&dash.g[q], &[0.0; D], &v_rel, dt);
                     dash.g[q] = [0.0; D];
                 }
                 continue;
@@ -144,11 +144,11 @@ pub fn pair_forces<const D: usize, L: LawKernel, const DAMP: bool, const RECORD:
                 let ft = (fel + list.damp[q] * law.damping_scale(kind, delta) * ddot).max(0.0);
                 let g_new: [f64; D] = std::array::from_fn(|c| (ft - fel) * d[c] * inv_r);
                 let v_rel: [f64; D] = std::array::from_fn(|c| vi[c] - vel[c][j]);
-                step_j += dashpot_step(&dash.g[q], &g_new, &v_rel, dt);
+                step_j += list.share(j) * dashpot_step(&dash.g[q], &g_new, &v_rel, dt);
                 dash.g[q] = g_new;
                 f = ft;
             }
-            energy += u;
+            energy += list.share(j) * u;
             max_ov = max_ov.max(delta);
             if RECORD {
                 rec.pair_overlap[q] = delta;

@@ -41,6 +41,10 @@ pub struct PairList {
     /// for the others; empty when no pair uses it)
     pub line: Vec<Option<LogLineContact>>,
     stored: Stored,
+    /// slots at and past this one are ghosts, copies of particles another rank owns
+    /// (`crate::domain`); the list has no pair of two ghosts, and a pair with a ghost counts
+    /// half its energy (its owner's rank evaluates it too). The particle count without ghosts.
+    first_ghost: usize,
 }
 
 /// Where a pair list's stiffness coefficients come from ([`PairList::stiffness_source`]).
@@ -107,6 +111,19 @@ impl PairList {
         self.kt.clear();
         self.line.clear();
         self.stored = stored;
+        self.first_ghost = n;
+    }
+
+    /// The first ghost slot (the particle count when there are none; see `crate::domain`).
+    pub fn first_ghost(&self) -> usize {
+        self.first_ghost
+    }
+
+    /// The share of pair (i, j) in this rank's energy sums: 1, or ½ for a pair with a ghost
+    /// (`j` past [`PairList::first_ghost`]: the ghost's own rank evaluates it as well).
+    #[inline(always)]
+    pub fn share(&self, j: usize) -> f64 {
+        if j >= self.first_ghost { 0.5 } else { 1.0 }
     }
 
     fn push(&mut self, j: u32, rsum: f64, c: PairCoeff) {
@@ -290,6 +307,9 @@ pub struct NeighborList<const D: usize> {
     pub(crate) scratch: Vec<f64>,
     /// buffers and chunking of the dense pair kernel
     pub(crate) dense: crate::forces::dense::DenseWorkspace,
+    /// particles past this count are ghosts (`crate::domain`): no pairs among them, no wall
+    /// candidates; `None`: none are
+    pub(crate) owned: Option<usize>,
 }
 
 impl<const D: usize> NeighborList<D> {
@@ -321,6 +341,7 @@ impl<const D: usize> NeighborList<D> {
             chain: false,
             scratch: Vec::new(),
             dense: Default::default(),
+            owned: None,
         }
     }
 
@@ -442,8 +463,14 @@ impl<const D: usize> NeighborList<D> {
         self.grid.bin(p, bx, cutoff);
         let (l, il) = (bx.periodic_lengths(), bx.inverse_periodic_lengths());
         let mut scratch: Vec<u32> = Vec::with_capacity(64);
+        // ghosts (the last slots) pair only with owned particles, which come first
+        let owned = self.owned.unwrap_or(n).min(n);
+        pairs.first_ghost = owned;
         for i in 0..n {
             pairs.start.push(pairs.j.len() as u32);
+            if i >= owned {
+                continue;
+            }
             let xi = p.position(i);
             let ri = p.radius[i];
             scratch.clear();
@@ -491,7 +518,8 @@ impl<const D: usize> NeighborList<D> {
             list.kt.clear();
             list.line.clear();
             let line = laws.has_line_log();
-            for i in 0..n {
+            // ghosts touch walls on their owner's rank
+            for i in 0..self.owned.unwrap_or(n).min(n) {
                 let d = wall.distance(&p.position(i));
                 if d < p.radius[i] + self.skin {
                     let c = laws.wall(w, p.species[i], p.radius[i], p.mass[i]);

@@ -32,6 +32,8 @@ pub struct SystemBuilder<const D: usize> {
     next_tag: u64,
     /// the slot of the last particle added, while it keeps the id it was given
     last_auto: Option<usize>,
+    /// the last this many particles are ghosts of another rank (`crate::domain`)
+    ghosts: usize,
 }
 
 impl<const D: usize> Default for SystemBuilder<D> {
@@ -62,7 +64,46 @@ impl<const D: usize> SystemBuilder<D> {
             record_contacts: false,
             next_tag: 0,
             last_auto: None,
+            ghosts: 0,
         }
+    }
+
+    /// Marks the last `n` particles added as ghosts: copies of particles that another rank
+    /// of a decomposed run owns ([`crate::domain`]). Ghosts pair only with the particles
+    /// before them, touch no wall, keep the input order (no Hilbert sort) and count half of
+    /// each contact's energy; the caller overwrites their state from their owners after
+    /// every step.
+    pub fn ghosts(&mut self, n: usize) -> &mut Self {
+        self.ghosts = n;
+        self
+    }
+
+    /// Takes the particles out, leaving a builder of everything else (species, laws, walls,
+    /// box, clock): the blueprint of a decomposed run's local systems ([`crate::domain`]).
+    pub fn take_particles(&mut self) -> Particles<D> {
+        self.next_tag = 0;
+        self.last_auto = None;
+        std::mem::take(&mut self.particles)
+    }
+
+    /// The Verlet skin [m], if set (else 0.2 · the smallest radius at the build).
+    pub fn skin_m(&self) -> Option<f64> {
+        self.skin
+    }
+
+    /// The walls.
+    pub fn walls(&self) -> &[Wall<D>] {
+        &self.walls
+    }
+
+    /// The gravity.
+    pub fn gravity_ref(&self) -> &Gravity<D> {
+        &self.gravity
+    }
+
+    /// The time step [s] (0 until set).
+    pub fn dt_s(&self) -> f64 {
+        self.dt
     }
 
     /// Adds a species and returns its index.
@@ -363,6 +404,16 @@ impl<const D: usize> SystemBuilder<D> {
             .collect();
         let r_min = particles.min_radius();
         let nwalls = self.walls.len();
+        if self.ghosts > particles.len() {
+            return Err(DemError::invalid(
+                "ghosts",
+                format!("{} ghosts among {} particles", self.ghosts, particles.len()),
+            ));
+        }
+        let mut neighbors = NeighborList::new(skin);
+        if self.ghosts > 0 {
+            neighbors.owned = Some(particles.len() - self.ghosts);
+        }
         let mut sys = System {
             particles,
             species: self.species,
@@ -385,7 +436,7 @@ impl<const D: usize> SystemBuilder<D> {
             dashpot: History::default(),
             wall_dashpot: Vec::new(),
             laws,
-            neighbors: NeighborList::new(skin),
+            neighbors,
             record: self.record_contacts.then(ContactRecord::default),
             totals: ForceTotals::default(),
             kinetic_j: 0.0,

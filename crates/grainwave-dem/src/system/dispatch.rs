@@ -22,6 +22,8 @@ impl<const D: usize> System<D> {
             && !self.neighbors.is_chain()
             && !self.laws.is_damped()
             && self.record.is_none()
+            // the dense kernel counts every pair in full (no ghosts' halves)
+            && self.owned() == self.particles.len()
     }
 
     /// The forces of the current state outside a step (build, refresh): as

@@ -10,6 +10,7 @@ mod builder;
 mod checkpoint;
 mod deform;
 mod dispatch;
+mod handover;
 mod restore;
 mod step;
 mod timescales;
@@ -18,6 +19,7 @@ pub use timescales::ContactTimescales;
 
 pub use builder::SystemBuilder;
 pub use checkpoint::{CHECKPOINT_FORMAT, Checkpoint, CheckpointArray};
+pub use handover::{ContactHandover, ContactState};
 
 use crate::contact::ContactLaws;
 use crate::forces::frictional::History;
@@ -209,7 +211,8 @@ impl<const D: usize> System<D> {
         let g = self.gravity.at(self.time);
         let p = &self.particles;
         let mut e = 0.0;
-        for i in 0..p.len() {
+        // a rank's ghosts are counted by their owners
+        for i in 0..self.owned() {
             if p.inv_mass[i] == 0.0 {
                 continue;
             }
@@ -369,7 +372,8 @@ impl<const D: usize> System<D> {
     /// keep being fixed. Only before anything refers to slots: no history, no records yet.
     fn apply_spatial_order(&mut self) {
         let n = self.particles.len();
-        if D < 2 || n < SPATIAL_ORDER_MIN_PARTICLES {
+        // a rank's local system keeps its owned particles first (`crate::domain` orders them)
+        if D < 2 || n < SPATIAL_ORDER_MIN_PARTICLES || self.owned() < n {
             return;
         }
         let perm = crate::neighbor::order::hilbert_order(&self.particles, &self.simbox);

@@ -218,11 +218,12 @@ impl<const D: usize> System<D> {
         }
         let p = &self.particles;
         let mut pw = 0.0;
+        let owned = self.owned();
         for c in 0..D {
             if g[c] == 0.0 {
                 continue;
             }
-            for (m, v) in p.mass.iter().zip(&p.vel[c]) {
+            for (m, v) in p.mass.iter().zip(&p.vel[c]).take(owned) {
                 pw += m * g[c] * v;
             }
         }
@@ -236,6 +237,7 @@ impl<const D: usize> System<D> {
         if a == 0.0 {
             return 0.0;
         }
+        let owned = self.owned();
         let p = &mut self.particles;
         let mut pw = 0.0;
         for c in 0..D {
@@ -247,7 +249,9 @@ impl<const D: usize> System<D> {
                 let v = p.vel[c][i];
                 let df = -a * total.abs() * v.signum();
                 p.force[c][i] += df;
-                pw -= df * v;
+                if i < owned {
+                    pw -= df * v;
+                }
             }
         }
         if let Some(r) = p.rot.as_mut() {
@@ -256,7 +260,9 @@ impl<const D: usize> System<D> {
                     let w = r.omega[c][i];
                     let dt_ = -a * r.torque[c][i].abs() * w.signum();
                     r.torque[c][i] += dt_;
-                    pw -= dt_ * w;
+                    if i < owned {
+                        pw -= dt_ * w;
+                    }
                 }
             }
         }

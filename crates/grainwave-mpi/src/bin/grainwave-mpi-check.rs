@@ -1,0 +1,72 @@
+//! Runs the reference scenario ([`grainwave_mpi::scenario::frictional_box`]) decomposed over
+//! the ranks of `mpirun` and writes the end state (rank 0) for the tests to compare.
+//!
+//! `grainwave-mpi-check NX NY NZ STEPS EVERY OUT [--drop-history]`: EVERY > 0 shares the
+//! particles out at least every EVERY steps; `--drop-history` loses the contacts' history
+//! at each share-out (the tests check that this changes the result).
+use grainwave_dem::domain::{Comm, Decomposed};
+use grainwave_mpi::MpiComm;
+use grainwave_mpi::scenario::{EndState, frictional_box};
+
+fn main() {
+    let Some(comm) = MpiComm::init() else {
+        eprintln!("error: MPI was initialised already");
+        std::process::exit(2);
+    };
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let num = |k: usize| -> u64 {
+        args.get(k).and_then(|s| s.parse().ok()).unwrap_or_else(|| {
+            eprintln!("usage: grainwave-mpi-check NX NY NZ STEPS EVERY OUT [--drop-history]");
+            std::process::exit(2)
+        })
+    };
+    let (nx, ny, nz, steps, every) = (num(0) as usize, num(1) as usize, num(2) as usize, num(3), num(4));
+    let out = std::path::PathBuf::from(args.get(5).cloned().unwrap_or_default());
+    let drop = args.iter().any(|a| a == "--drop-history");
+    let run = || -> Result<(), String> {
+        let b = frictional_box(nx, ny, nz, 7).map_err(|e| e.to_string())?;
+        let mut d = Decomposed::new(comm, b).map_err(|e| e.to_string())?;
+        d.share_out_every(every);
+        d.drop_history_at_share_out(drop);
+        d.advance(steps).map_err(|e| e.to_string())?;
+        let particles = d.gather();
+        let contacts = d.gather_contacts();
+        let l = d.ledger();
+        let e = d.total_energy();
+        let wall_forces = d.wall_forces();
+        let report = d.rank_report();
+        let stats = d.stats();
+        let mut sum = [
+            stats.migrated_in as f64,
+            stats.contacts_attached as f64,
+            stats.share_outs as f64,
+        ];
+        d.comm().sum(&mut sum);
+        if let (Some(particles), Some(contacts), Some(report)) = (particles, contacts, report) {
+            let st = EndState {
+                particles,
+                contacts,
+                energy: [e, l.initial_j, l.work_in_j, l.dissipated_j],
+                wall_forces,
+            };
+            let tmp = out.with_extension("partial");
+            std::fs::write(&tmp, st.to_text()).map_err(|e| format!("{}: {e}", tmp.display()))?;
+            std::fs::rename(&tmp, &out).map_err(|e| format!("{}: {e}", out.display()))?;
+            println!(
+                "ranks {} migrated {} contacts_attached {} share_outs_per_rank {}",
+                report.len(),
+                sum[0],
+                sum[1],
+                sum[2] / report.len() as f64
+            );
+            for (r, x) in report.iter().enumerate() {
+                println!("rank {r} owned {} ghosts {} waited_s {:.3}", x[0], x[1], x[2]);
+            }
+        }
+        Ok(())
+    };
+    if let Err(e) = run() {
+        eprintln!("error: {e}");
+        std::process::exit(1);
+    }
+}

@@ -1,0 +1,184 @@
+//! The decomposed run on 2 and 3 real MPI ranks (`mpirun`), against the undivided system
+//! (issue 20's checks): trajectories and tangential histories to round-off, the energy
+//! ledger, and a history test that fails when share-outs drop the history.
+//!
+//! Needs `mpirun` (Debian: `openmpi-bin`); without it these tests fail with a message that
+//! says what to install (they never skip).
+#![cfg(feature = "mpi")]
+use grainwave_mpi::scenario::{Difference, EndState, compare, frictional_box};
+use std::process::Command;
+
+// 25 layers along x: the slab boundaries cut through a layer, so particles change rank
+const NX: usize = 25;
+const NY: usize = 14;
+const NZ: usize = 12;
+
+/// One `mpirun` at a time: ranks that wait spin on their cores, and the tests run on 2.
+static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn mpirun(ranks: usize, steps: u64, every: u64, extra: &[&str]) -> (EndState, String) {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    static RUN: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let k = RUN.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = std::env::temp_dir().join(format!("grainwave-mpirun-{}-{k}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("end.txt");
+    let mut cmd = Command::new("mpirun");
+    // Open MPI refuses root without these; --oversubscribe lets 3 ranks share 2 cores
+    cmd.env("OMPI_ALLOW_RUN_AS_ROOT", "1")
+        .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+        .env("OMPI_MCA_rmaps_base_oversubscribe", "1")
+        .args([
+            "-np",
+            &ranks.to_string(),
+            env!("CARGO_BIN_EXE_grainwave-mpi-check"),
+        ])
+        .args([NX, NY, NZ].map(|n| n.to_string()))
+        .args([steps.to_string(), every.to_string()])
+        .arg(&out)
+        .args(extra);
+    let o = cmd.output().unwrap_or_else(|e| {
+        panic!("cannot start `mpirun` ({e}): install Open MPI (Debian: apt-get install openmpi-bin libopenmpi-dev)")
+    });
+    let log = format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(o.status.success(), "mpirun -np {ranks} failed:\n{log}");
+    let st = EndState::from_text(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    std::fs::remove_dir_all(&dir).ok();
+    (st, log)
+}
+
+fn reference(steps: u64) -> EndState {
+    let mut sys = frictional_box(NX, NY, NZ, 7).unwrap().build().unwrap();
+    sys.advance(steps).unwrap();
+    EndState::of_system(&sys)
+}
+
+fn migrated(log: &str) -> f64 {
+    log.split_whitespace()
+        .skip_while(|w| *w != "migrated")
+        .nth(1)
+        .and_then(|w| w.parse().ok())
+        .unwrap_or_else(|| panic!("no migration count in:\n{log}"))
+}
+
+fn assert_close(d: &Difference, what: &str) {
+    assert_eq!(d.particles_unmatched, 0, "{what}: {d:?}");
+    assert_eq!(d.contacts_unmatched, 0, "{what}: {d:?}");
+    assert!(d.contacts > 1000, "{what}: {d:?}");
+    // round-off of sums taken in another order, grown over the steps: the speeds are
+    // ~0.5 m/s and the spins ~500 rad/s
+    assert!(d.position_m < 1e-12, "{what}: {d:?}");
+    assert!(d.velocity_m_per_s < 1e-8, "{what}: {d:?}");
+    assert!(d.omega_rad_per_s < 1e-5, "{what}: {d:?}");
+    assert!(d.tangential_relative < 1e-8, "{what}: {d:?}");
+}
+
+#[test]
+fn two_and_three_ranks_follow_the_undivided_system() {
+    let steps = 1500;
+    let r = reference(steps);
+    for ranks in [2, 3] {
+        let (st, log) = mpirun(ranks, steps, 50, &[]);
+        let d = compare(&r, &st);
+        eprintln!("{ranks} ranks: {d:?}\n{log}");
+        assert!(migrated(&log) > 0.0, "no particle changed rank:\n{log}");
+        assert_close(&d, &format!("{ranks} ranks"));
+        let e = (st.energy[0] - r.energy[0]).abs() / r.energy[0].abs();
+        assert!(
+            e < 1e-12,
+            "{ranks} ranks: total energy {} vs {}",
+            st.energy[0],
+            r.energy[0]
+        );
+    }
+}
+
+fn ledger_error(e: &[f64; 4]) -> f64 {
+    (e[0] - e[1] - e[2] + e[3]).abs()
+}
+
+#[test]
+fn contacts_keep_their_history_across_ranks_and_the_ledger_closes() {
+    let steps = 1500;
+    let r = reference(steps);
+    let (kept, _) = mpirun(2, steps, 50, &[]);
+    let (dropped, log) = mpirun(2, steps, 50, &["--drop-history"]);
+    let (dk, dd) = (compare(&r, &kept), compare(&r, &dropped));
+    eprintln!("kept {dk:?}\ndropped {dd:?}\n{log}");
+    assert_close(&dk, "history kept");
+    // losing the history at the share-outs must show, far beyond round-off
+    assert!(
+        dd.tangential_relative > 1e-3,
+        "dropping the history went unnoticed: {dd:?}"
+    );
+    assert!(
+        dd.velocity_m_per_s > 1e-6,
+        "dropping the history went unnoticed: {dd:?}"
+    );
+    // the ledger: E − E₀ − W + D as small as on one process
+    let (e1, e2) = (ledger_error(&r.energy), ledger_error(&kept.energy));
+    eprintln!(
+        "ledger error: one process {e1:e} J, 2 ranks {e2:e} J, of E0 = {:e} J",
+        r.energy[1]
+    );
+    assert!(
+        r.energy[3] > 0.0 && r.energy[2] != 0.0,
+        "no dissipation or no work: {:?}",
+        r.energy
+    );
+    assert!(
+        e2 <= 1.01 * e1 + 1e-12 * r.energy[1].abs(),
+        "ledger error {e2:e} J on 2 ranks vs {e1:e} J"
+    );
+    for (a, b) in r.wall_forces.iter().zip(&kept.wall_forces) {
+        for c in 0..3 {
+            assert!(
+                (a[c] - b[c]).abs() <= 1e-9 * a[c].abs().max(1e-6),
+                "wall forces {a:?} vs {b:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn more_ranks_than_slabs_are_refused_with_the_most_the_box_allows() {
+    let dir = std::env::temp_dir().join(format!("grainwave-mpirun-refuse-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("end.txt");
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let o = Command::new("mpirun")
+        .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
+        .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+        .env("OMPI_MCA_rmaps_base_oversubscribe", "1")
+        // 2 layers of 2.06 mm in a box of 4 spacings along each axis (8.2 mm): a halo of 2·1.03 mm
+        // + skin ≈ 2.25 mm allows 3 ranks
+        .args([
+            "-np",
+            "4",
+            env!("CARGO_BIN_EXE_grainwave-mpi-check"),
+            "2",
+            "2",
+            "2",
+            "10",
+            "0",
+        ])
+        .arg(&out)
+        .output()
+        .expect("mpirun");
+    let log = format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(!o.status.success(), "{log}");
+    assert!(
+        log.contains("4 ranks cannot split the box") && log.contains("at most 3 rank"),
+        "{log}"
+    );
+    assert!(!out.exists(), "an output was written: {log}");
+    std::fs::remove_dir_all(&dir).ok();
+}
