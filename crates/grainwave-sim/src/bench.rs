@@ -331,11 +331,20 @@ pub fn peak_rss_bytes() -> Option<u64> {
     Some(kb * 1024)
 }
 
-/// Loads the packing `path`, runs `opt.steps` Hertz steps (frictionless and elastic by
-/// default; Mindlin friction, restitution damping and rolling resistance as `opt` says) on
-/// the current rayon pool and reports the throughput and the physics (kinetic energies,
-/// energy balance).
-pub fn packing(path: &std::path::Path, opt: &PackingOptions) -> Result<PackingBench, crate::RunError> {
+/// What [`packing_builder`] read besides the system.
+pub(crate) struct PackingMeta {
+    pub file: String,
+    pub load_seconds: f64,
+    pub periodic: bool,
+    pub box_m: f64,
+    pub density_kg_m3: f64,
+}
+
+/// The benchmark's system, not yet built, from the packing `path` and `opt`.
+pub(crate) fn packing_builder(
+    path: &std::path::Path,
+    opt: &PackingOptions,
+) -> Result<(grainwave_dem::SystemBuilder<3>, PackingMeta), crate::RunError> {
     use grainwave_dem::contact::tangential::{Rolling, TangentialModel};
     use grainwave_dem::{SimBox, SystemBuilder};
     opt.validate()
@@ -343,7 +352,6 @@ pub fn packing(path: &std::path::Path, opt: &PackingOptions) -> Result<PackingBe
     let t0 = std::time::Instant::now();
     let state = grainwave_io::benchfile::read(path)?;
     let load_seconds = t0.elapsed().as_secs_f64();
-    let t1 = std::time::Instant::now();
     let l = opt.box_m.unwrap_or(state.box_m);
     let rho = opt.density_kg_m3.or(state.density_kg_m3).unwrap_or(2500.0);
     let mut b = SystemBuilder::<3>::new();
@@ -387,6 +395,32 @@ pub fn packing(path: &std::path::Path, opt: &PackingOptions) -> Result<PackingBe
             }),
         );
     }
+    Ok((
+        b,
+        PackingMeta {
+            file,
+            load_seconds,
+            periodic,
+            box_m: l,
+            density_kg_m3: rho,
+        },
+    ))
+}
+
+/// Loads the packing `path`, runs `opt.steps` Hertz steps (frictionless and elastic by
+/// default; Mindlin friction, restitution damping and rolling resistance as `opt` says) on
+/// the current rayon pool and reports the throughput and the physics (kinetic energies,
+/// energy balance).
+pub fn packing(path: &std::path::Path, opt: &PackingOptions) -> Result<PackingBench, crate::RunError> {
+    let (b, meta) = packing_builder(path, opt)?;
+    let PackingMeta {
+        file,
+        load_seconds,
+        periodic,
+        box_m: l,
+        density_kg_m3: rho,
+    } = meta;
+    let t1 = std::time::Instant::now();
     let mut sys = b.build()?;
     sys.set_frictional_lanes(!opt.pair_by_pair);
     let build_seconds = t1.elapsed().as_secs_f64();

@@ -18,6 +18,7 @@
 #![allow(clippy::result_large_err, clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod bench;
+pub mod bench_ranks;
 pub mod chain;
 pub mod checkpoint;
 pub mod error;

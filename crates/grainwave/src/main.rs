@@ -76,7 +76,11 @@ fn main() -> miette::Result<()> {
     }
     let matches = command().get_matches();
     let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
-    if !matches!(cli.command, Command::Version(_)) {
+    // an `mpi` build runs the packing benchmark decomposed over the ranks; the other
+    // commands are one process each
+    let on_ranks =
+        matches!(&cli.command, Command::Bench(a) if cfg!(feature = "mpi") && cmd::bench::on_ranks(a));
+    if !matches!(cli.command, Command::Version(_)) && !on_ranks {
         cmd::ranks::refuse_several_ranks()?;
     }
     match cli.command {

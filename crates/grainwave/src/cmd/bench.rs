@@ -98,6 +98,12 @@ pub struct PackingArgs {
     pub json: bool,
 }
 
+/// Whether `command` runs decomposed over MPI ranks when started by `mpirun` (in a build
+/// with the `mpi` feature): `bench packing`.
+pub fn on_ranks(args: &Args) -> bool {
+    matches!(args.which, Which::Packing(_))
+}
+
 /// Runs the command.
 pub fn run(args: Args) -> miette::Result<()> {
     match args.which {
@@ -193,6 +199,16 @@ fn packing(a: PackingArgs) -> miette::Result<()> {
         .num_threads(a.threads)
         .build()
         .map_err(|e| miette::miette!("cannot start {} threads: {e}", a.threads))?;
+    if super::ranks::launched_ranks(|v| std::env::var(v).ok()).is_some() {
+        // MPI is called from this (the main) thread: the threads of each rank are rayon's
+        // global pool
+        drop(pool);
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(a.threads)
+            .build_global()
+            .map_err(|e| miette::miette!("cannot start {} threads: {e}", a.threads))?;
+        return packing_on_ranks(&a, &opt);
+    }
     let mut best: Option<bench::PackingBench> = None;
     for _ in 0..a.repeat.max(1) {
         let r = pool.install(|| bench::packing(&a.file, &opt))?;
@@ -284,4 +300,59 @@ fn damping_rule(s: &str) -> Result<grainwave_dem::contact::damping::DampingRule,
 
 fn velocity_arm(s: &str) -> Result<grainwave_dem::contact::tangential::VelocityArm, String> {
     grainwave_dem::contact::tangential::VelocityArm::parse(s).map_err(|e| e.to_string())
+}
+
+/// `bench packing` under `mpirun`: the packing decomposed over the ranks, reported by rank 0.
+#[cfg(feature = "mpi")]
+fn packing_on_ranks(a: &PackingArgs, opt: &bench::PackingOptions) -> miette::Result<()> {
+    let comm = grainwave_mpi::MpiComm::init().ok_or_else(|| miette::miette!("MPI was initialised twice"))?;
+    let r = grainwave_sim::bench_ranks::packing_ranks(&a.file, opt, comm)?;
+    let Some(r) = r else { return Ok(()) };
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&r).expect("serialisable"));
+        return Ok(());
+    }
+    println!(
+        "grainwave bench packing: {} ({} spheres), {} steps of {:e} s, {} MPI ranks × {} thread{}",
+        r.file,
+        r.particles,
+        r.steps,
+        r.timestep_s,
+        r.ranks,
+        r.threads_per_rank,
+        if r.threads_per_rank == 1 { "" } else { "s" }
+    );
+    println!(
+        "  particle-steps/s      {:.4e}  ({:.3} s for the steps; load {:.2} s, share-out {:.2} s)",
+        r.particle_steps_per_second, r.wall_seconds, r.load_seconds, r.build_seconds
+    );
+    println!(
+        "  slabs along axis {}    particles per rank {:?}, ghosts {:?}, waited {:?} s",
+        r.slab_axis,
+        r.rank_particles,
+        r.rank_ghosts,
+        r.rank_waited_s
+            .iter()
+            .map(|w| (w * 1000.0).round() / 1000.0)
+            .collect::<Vec<_>>()
+    );
+    println!(
+        "  share-outs            {} ({} particles changed rank)",
+        r.share_outs, r.migrated
+    );
+    println!(
+        "  kinetic energy        {:.8e} J translational, {:.8e} J rotational",
+        r.kinetic_energy_j, r.rotational_energy_j
+    );
+    println!(
+        "  elastic energy        {:.8e} J; dissipated {:.8e} J; energy error {:.3e}",
+        r.elastic_energy_j, r.dissipated_energy_j, r.relative_energy_error
+    );
+    Ok(())
+}
+
+#[cfg(not(feature = "mpi"))]
+fn packing_on_ranks(_: &PackingArgs, _: &bench::PackingOptions) -> miette::Result<()> {
+    // refused before (cmd::ranks::refuse_several_ranks)
+    super::ranks::refuse_several_ranks()
 }
