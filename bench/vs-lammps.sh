@@ -9,6 +9,9 @@
 # GRAINWAVE_BEFORE (optional: a second grainwave binary, e.g. built from an earlier commit;
 # each repetition then also runs it, interleaved, on the packing and on `grainwave bench
 # chain`, and the tables compare the two),
+# GRAINWAVE_MPI (optional: a grainwave binary built with `--features mpi`; for each thread
+# count T > 1 each repetition then also runs `mpirun -np T GRAINWAVE_MPI bench packing
+# --threads 1`, the packing decomposed over T ranks, beside LAMMPS on T ranks),
 # RESULTS (a file to which the table is also written),
 # FRICTION (optional: a friction coefficient μ > 0; both codes then run the frictional
 # elastic deck, grainwave with `--friction μ --velocity-arm radius` and LAMMPS with
@@ -105,6 +108,22 @@ run_grainwave() { # threads rep [label binary]
         "$code" "$1" "$2" "$pss" "$ke" "${rot:-0}" "$err" "$rb" >&2
 }
 
+GWM=${GRAINWAVE_MPI:-}
+[ -z "$GWM" ] || [ -x "$GWM" ] || die "GRAINWAVE_MPI=$GWM is not an executable"
+
+run_grainwave_mpi() { # ranks rep: the packing decomposed over MPI ranks, one thread each
+    local out=$TMP/grainwave-mpi-$1-$2.json
+    OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "${MPIRUN[@]}" -np "$1" "$GWM" bench packing "$DIR/packing.csv" \
+        --steps "$STEPS" --threads 1 ${GW_CONTACT[@]+"${GW_CONTACT[@]}"} --json >"$out" || die "grainwave on $1 MPI ranks failed"
+    local pss ke err
+    pss=$(json_num particle_steps_per_second "$out")
+    ke=$(json_num kinetic_energy_j "$out")
+    err=$(json_num relative_energy_error "$out")
+    echo "grainwave-mpi $1 $pss $ke nan" >>"$RAW"
+    printf '  %-10s ranks %d    rep %d: %.4g particle-steps/s, KE %.10g J, energy error %.2g\n' \
+        grainwave-mpi "$1" "$2" "$pss" "$ke" "$err" >&2
+}
+
 run_chain() { # rep label binary: `grainwave bench chain` (100 beads, measured every step)
     local out=$TMP/chain-$2-$1.json
     "$3" bench chain --repeat 1 --json >"$out" || die "$2 bench chain failed"
@@ -152,6 +171,7 @@ for rep in $(seq 1 "$REPS"); do
     for t in "${THREADS[@]}"; do
         run_grainwave "$t" "$rep"
         [ -z "$GWB" ] || run_grainwave "$t" "$rep" grainwave-before "$GWB"
+        [ -z "$GWM" ] || [ "$t" = 1 ] || run_grainwave_mpi "$t" "$rep"
         run_lammps "$t" "$rep"
     done
     if [ -n "$GWB" ]; then
@@ -190,6 +210,14 @@ last_ke() { awk -v c="$1" -v t="$2" '$1 == c && $2 == t {k = $4} END {print k}' 
             printf "| LAMMPS | %d | %.3g | %.3g–%.3g | 1 | %s | %.3g | 1 | %s |\n", t, lm, lmin, lmax, ls, lc, lke
             printf "| grainwave | %d | %.3g | %.3g–%.3g | **%.2f×** | %s | %.3g | %s | %.8g |\n", t, gm, gmin, gmax, gm / lm, gs, gc, cr, gke
         }'
+        if [ -n "$GWM" ] && [ "$t" != 1 ]; then
+            read -r mm mmin mmax < <(stat grainwave-mpi "$t" 3)
+            awk -v t="$t" -v mm="$mm" -v mmin="$mmin" -v mmax="$mmax" -v lm="$lm" -v g1="$gw1" \
+                -v mke="$(last_ke grainwave-mpi "$t")" 'BEGIN {
+                gs = (g1 != "") ? sprintf("%.2f×", mm / g1) : "–"
+                printf "| grainwave, %d MPI ranks | %d | %.3g | %.3g–%.3g | **%.2f×** | %s | – | – | %.8g |\n", t, t, mm, mmin, mmax, mm / lm, gs, mke
+            }'
+        fi
         if [ -n "$GWB" ]; then
             read -r bm bmin bmax < <(stat grainwave-before "$t" 3)
             awk -v t="$t" -v bm="$bm" -v bmin="$bmin" -v bmax="$bmax" -v lm="$lm" -v gm="$gm" \

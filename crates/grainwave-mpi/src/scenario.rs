@@ -19,9 +19,30 @@ pub const TIMESTEP_S: f64 = 1e-6;
 /// Speed of the piston (the top wall, moving down) [m/s].
 pub const PISTON_SPEED_M_PER_S: f64 = 0.5;
 
+/// The top wall of [`frictional_box`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Piston {
+    /// moving down at [`PISTON_SPEED_M_PER_S`]
+    Driven,
+    /// a free plate of 5 g, thrown down at [`PISTON_SPEED_M_PER_S`] and pushed by 0.5 N
+    /// (its motion depends on the push of particles on every rank)
+    Free,
+}
+
 /// `nx × ny × nz` spheres (jittered simple cubic, random velocities of about 0.5 m/s,
 /// seeded) in a box of six walls whose top is a piston moving down, with gravity along −z.
 pub fn frictional_box(nx: usize, ny: usize, nz: usize, seed: u64) -> Result<SystemBuilder<3>, DemError> {
+    frictional_box_with(nx, ny, nz, seed, Piston::Driven)
+}
+
+/// [`frictional_box`] with the given top wall.
+pub fn frictional_box_with(
+    nx: usize,
+    ny: usize,
+    nz: usize,
+    seed: u64,
+    piston: Piston,
+) -> Result<SystemBuilder<3>, DemError> {
     let mut rng = rand_pcg::Pcg64::seed_from_u64(seed);
     let mut b = SystemBuilder::<3>::new();
     let s = b.add_species(Species {
@@ -66,14 +87,17 @@ pub fn frictional_box(nx: usize, ny: usize, nz: usize, seed: u64) -> Result<Syst
         WallMotion::Fixed,
     )?);
     b.add_wall(wall("floor", [0.0; 3], [0.0, 0.0, -1.0], WallMotion::Fixed)?);
-    b.add_wall(wall(
-        "piston",
-        [0.0, 0.0, l[2]],
-        [0.0, 0.0, 1.0],
-        WallMotion::Velocity {
+    let motion = match piston {
+        Piston::Driven => WallMotion::Velocity {
             velocity: [0.0, 0.0, -PISTON_SPEED_M_PER_S],
         },
-    )?);
+        Piston::Free => WallMotion::Free {
+            mass_kg: 5e-3,
+            external_force_n: [0.0, 0.0, -0.5],
+            initial_speed_m_per_s: -PISTON_SPEED_M_PER_S,
+        },
+    };
+    b.add_wall(wall("piston", [0.0, 0.0, l[2]], [0.0, 0.0, 1.0], motion)?);
     b.simbox(SimBox::new(
         [-h; 3],
         std::array::from_fn(|c| l[c] + h),
@@ -103,6 +127,8 @@ pub struct EndState {
     pub energy: [f64; 4],
     /// each wall's force from the particles [N]
     pub wall_forces: Vec<[f64; 3]>,
+    /// each wall's point [m]
+    pub wall_points: Vec<[f64; 3]>,
 }
 
 impl EndState {
@@ -131,6 +157,7 @@ impl EndState {
             contacts,
             energy: [sys.total_energy(), l.initial_j, l.work_in_j, l.dissipated_j],
             wall_forces: sys.walls.iter().map(|w| w.force).collect(),
+            wall_points: sys.walls.iter().map(|w| w.point).collect(),
         }
     }
 
@@ -141,6 +168,9 @@ impl EndState {
         let _ = writeln!(s, "energy {} {} {} {}", e[0], e[1], e[2], e[3]);
         for f in &self.wall_forces {
             let _ = writeln!(s, "wall {} {} {}", f[0], f[1], f[2]);
+        }
+        for p in &self.wall_points {
+            let _ = writeln!(s, "point {} {} {}", p[0], p[1], p[2]);
         }
         for p in &self.particles {
             let _ = write!(s, "p {}", p.tag);
@@ -193,6 +223,7 @@ impl EndState {
             match kind {
                 "energy" => st.energy = [f(0)?, f(1)?, f(2)?, f(3)?],
                 "wall" => st.wall_forces.push([f(0)?, f(1)?, f(2)?]),
+                "point" => st.wall_points.push([f(0)?, f(1)?, f(2)?]),
                 "p" => st.particles.push(RankState {
                     tag: u(0)?,
                     pos: [f(1)?, f(2)?, f(3)?],

@@ -17,6 +17,7 @@ fn one_rank_with_share_outs_follows_the_undivided_system() {
         contacts: d.gather_contacts().unwrap(),
         energy: [d.total_energy(), 0.0, 0.0, 0.0],
         wall_forces: d.wall_forces(),
+        wall_points: Vec::new(),
     };
     let diff = compare(&reference, &st);
     eprintln!("{diff:?} share-outs {}", d.stats().share_outs);

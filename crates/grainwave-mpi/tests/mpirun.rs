@@ -5,7 +5,7 @@
 //! Needs `mpirun` (Debian: `openmpi-bin`); without it these tests fail with a message that
 //! says what to install (they never skip).
 #![cfg(feature = "mpi")]
-use grainwave_mpi::scenario::{Difference, EndState, compare, frictional_box};
+use grainwave_mpi::scenario::{Difference, EndState, Piston, compare, frictional_box_with};
 use std::process::Command;
 
 // 25 layers along x: the slab boundaries cut through a layer, so particles change rank
@@ -52,7 +52,14 @@ fn mpirun(ranks: usize, steps: u64, every: u64, extra: &[&str]) -> (EndState, St
 }
 
 fn reference(steps: u64) -> EndState {
-    let mut sys = frictional_box(NX, NY, NZ, 7).unwrap().build().unwrap();
+    reference_with(steps, Piston::Driven)
+}
+
+fn reference_with(steps: u64, piston: Piston) -> EndState {
+    let mut sys = frictional_box_with(NX, NY, NZ, 7, piston)
+        .unwrap()
+        .build()
+        .unwrap();
     sys.advance(steps).unwrap();
     EndState::of_system(&sys)
 }
@@ -181,4 +188,41 @@ fn more_ranks_than_slabs_are_refused_with_the_most_the_box_allows() {
     );
     assert!(!out.exists(), "an output was written: {log}");
     std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_free_piston_moves_under_the_push_of_every_rank() {
+    let steps = 1500;
+    let r = reference_with(steps, Piston::Free);
+    let z0 = (NZ as f64) * grainwave_mpi::scenario::SPACING_M;
+    // the plate moved, and the particles pushed it
+    assert!(r.wall_points[5][2] < z0 - 1e-4, "{:?}", r.wall_points[5]);
+    assert!(r.wall_forces[5][2] > 0.0, "{:?}", r.wall_forces[5]);
+    for ranks in [2, 3] {
+        let (st, log) = mpirun(ranks, steps, 50, &["--free-piston"]);
+        let d = compare(&r, &st);
+        eprintln!(
+            "{ranks} ranks, free piston: {d:?}, plate at {:?} vs {:?}\n{log}",
+            st.wall_points[5], r.wall_points[5]
+        );
+        assert_close(&d, &format!("{ranks} ranks, free piston"));
+        assert!(
+            (st.wall_points[5][2] - r.wall_points[5][2]).abs() < 1e-12,
+            "{:?} vs {:?}",
+            st.wall_points[5],
+            r.wall_points[5]
+        );
+        let f = (st.wall_forces[5][2] - r.wall_forces[5][2]).abs();
+        assert!(
+            f <= 1e-9 * r.wall_forces[5][2].abs(),
+            "{:?} vs {:?}",
+            st.wall_forces[5],
+            r.wall_forces[5]
+        );
+        let (e1, e2) = (ledger_error(&r.energy), ledger_error(&st.energy));
+        assert!(
+            e2 <= 1.01 * e1 + 1e-12 * r.energy[1].abs(),
+            "ledger error {e2:e} J vs {e1:e} J"
+        );
+    }
 }

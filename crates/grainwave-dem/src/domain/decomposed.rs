@@ -51,6 +51,9 @@ pub struct Decomposed<const D: usize, C: Comm> {
     last_share_step: u64,
     lanes: bool,
     drop_history: bool,
+    /// free or servo walls: each step sums the walls' forces over the ranks inside the step
+    /// (every rank's walls then carry the whole force)
+    walls_global: bool,
     stats: DecompositionStats,
 }
 
@@ -63,26 +66,17 @@ impl<const D: usize, C: Comm> Decomposed<D, C> {
     /// (each keeps the particles it owns).
     ///
     /// # Errors
-    /// As [`SystemBuilder::build`]; also when the box cannot be split over the ranks, and for
-    /// free or servo walls on more than one rank (their motion needs the summed force
-    /// inside the step: not yet).
+    /// As [`SystemBuilder::build`]; also when the box cannot be split over the ranks.
     pub fn new(comm: C, mut builder: SystemBuilder<D>) -> Result<Self, DemError> {
         if D < 2 {
             return Err(invalid("a decomposed run needs dimension 2 or 3"));
         }
         let size = comm.size();
-        if size > 1
-            && let Some(w) = builder
+        let walls_global = size > 1
+            && builder
                 .walls()
                 .iter()
-                .find(|w| w.is_free() || matches!(w.motion, WallMotion::Servo(_)))
-        {
-            return Err(invalid(format!(
-                "wall `{}` is a free or servo wall, whose motion needs the force of all ranks within each step: \
-                 not supported on {size} ranks yet; run it on one process",
-                w.name
-            )));
-        }
+                .any(|w| w.is_free() || matches!(w.motion, WallMotion::Servo(_)));
         let all = builder.take_particles();
         let n = all.len();
         if n == 0 {
@@ -129,6 +123,7 @@ impl<const D: usize, C: Comm> Decomposed<D, C> {
             last_share_step: 0,
             lanes: true,
             drop_history: false,
+            walls_global,
             stats: DecompositionStats::default(),
         };
         let walls = d.blueprint.walls().to_vec();
@@ -238,7 +233,12 @@ impl<const D: usize, C: Comm> Decomposed<D, C> {
 
     /// One time step on every rank, the ghosts' update and, when due, a share-out.
     pub fn step(&mut self) -> Result<(), DemError> {
-        let res = self.sys.step();
+        let res = if self.walls_global {
+            let comm = &self.comm;
+            self.sys.step_with_walls(&mut |walls| sum_walls(comm, walls))
+        } else {
+            self.sys.step()
+        };
         // one reduction: did a rank fail, how far may a particle have moved by the next step
         let mut v = [
             if res.is_err() {
@@ -344,7 +344,9 @@ impl<const D: usize, C: Comm> Decomposed<D, C> {
         let t = self.sys.totals();
         // the last evaluation's totals and wall forces, summed: rank 0 takes them over
         let mut totals = vec![t.elastic_energy_j, t.wall_power_w, t.damping_power_w];
-        totals.extend(walls.iter().flat_map(|w| w.force));
+        if !self.walls_global {
+            totals.extend(walls.iter().flat_map(|w| w.force));
+        }
         self.comm.sum(&mut totals);
         let ledger = self.sys.ledger();
         self.carried[0] += ledger.work_in_j;
@@ -481,6 +483,7 @@ impl<const D: usize, C: Comm> Decomposed<D, C> {
         }
         // 5. the local system
         let mut b = self.blueprint.clone();
+        let walls_then = walls.clone();
         *b.walls_mut() = walls;
         b.simbox(local_box).skin(self.skin).ghosts(ghosts.len());
         for (k, body) in bodies.iter().chain(&ghosts).enumerate() {
@@ -504,8 +507,16 @@ impl<const D: usize, C: Comm> Decomposed<D, C> {
             }
             let w = if me == 0 { 1.0 } else { 0.0 };
             sys.set_last_totals(w * totals[0], w * totals[1], w * totals[2]);
-            for (k, wall) in sys.walls.iter_mut().enumerate() {
-                wall.force = std::array::from_fn(|c| w * totals[3 + k * D + c]);
+            if self.walls_global {
+                // every rank carries the walls' whole force and stiffness
+                for (wall, old) in sys.walls.iter_mut().zip(&walls_then) {
+                    wall.force = old.force;
+                    wall.stiffness = old.stiffness;
+                }
+            } else {
+                for (k, wall) in sys.walls.iter_mut().enumerate() {
+                    wall.force = std::array::from_fn(|c| w * totals[3 + k * D + c]);
+                }
             }
         }
         self.ref_pos = bodies.iter().map(|b| b.pos).collect();
@@ -518,13 +529,22 @@ impl<const D: usize, C: Comm> Decomposed<D, C> {
             // the build's forces on the ghosts lack their partners beyond the halo: the
             // owners' complete ones
             self.update_ghosts();
+            if self.walls_global {
+                sum_walls(&self.comm, &mut self.sys.walls);
+            }
         }
         Ok(())
     }
 
     /// Σ over the ranks of [`System::owned_energy`]: the undivided system's total energy [J].
     pub fn total_energy(&self) -> f64 {
-        let mut e = [self.sys.owned_energy()];
+        // the free walls' energy once, on rank 0
+        let walls = if self.comm.rank() == 0 {
+            0.0
+        } else {
+            self.sys.wall_energy()
+        };
+        let mut e = [self.sys.owned_energy() - walls];
         self.comm.sum(&mut e);
         e[0]
     }
@@ -552,7 +572,9 @@ impl<const D: usize, C: Comm> Decomposed<D, C> {
     /// Each wall's force from all particles, summed over the ranks [N].
     pub fn wall_forces(&self) -> Vec<[f64; D]> {
         let mut v: Vec<f64> = self.sys.walls.iter().flat_map(|w| w.force).collect();
-        self.comm.sum(&mut v);
+        if !self.walls_global {
+            self.comm.sum(&mut v);
+        }
         v.chunks_exact(D).map(|c| std::array::from_fn(|k| c[k])).collect()
     }
 
@@ -641,6 +663,19 @@ impl<const D: usize, C: Comm> Decomposed<D, C> {
                 .map(|w| std::array::from_fn(|k| f64::from_bits(w[k])))
                 .collect()
         })
+    }
+}
+
+/// Each wall's force and stiffness summed over the ranks, on every rank.
+fn sum_walls<const D: usize, C: Comm>(comm: &C, walls: &mut [crate::Wall<D>]) {
+    let mut v: Vec<f64> = walls
+        .iter()
+        .flat_map(|w| w.force.into_iter().chain(std::iter::once(w.stiffness)))
+        .collect();
+    comm.sum(&mut v);
+    for (w, s) in walls.iter_mut().zip(v.chunks_exact(D + 1)) {
+        w.force = std::array::from_fn(|c| s[c]);
+        w.stiffness = s[D];
     }
 }
 

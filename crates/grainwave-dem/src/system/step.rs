@@ -7,7 +7,15 @@ use crate::{DemError, Integrator, forces};
 impl<const D: usize> System<D> {
     /// Advances the system by one time step.
     pub fn step(&mut self) -> Result<(), DemError> {
-        self.step_then(false)
+        self.step_then(false, None)
+    }
+
+    /// One step, as [`System::step`], with `walls` called on the walls right after the
+    /// force evaluation, before anything reads the walls' forces: a decomposed run
+    /// ([`crate::domain`]) sums each wall's force and stiffness over its ranks there, so
+    /// that free and servo walls move under the push of all particles.
+    pub fn step_with_walls(&mut self, walls: &mut dyn FnMut(&mut [crate::Wall<D>])) -> Result<(), DemError> {
+        self.step_then(false, Some(walls))
     }
 
     /// Advances the system by `steps` time steps: the same states as as many calls of
@@ -23,7 +31,7 @@ impl<const D: usize> System<D> {
     /// energy the velocities may be half a step ahead of the positions' step.
     pub fn advance(&mut self, steps: u64) -> Result<(), DemError> {
         for s in 0..steps {
-            if let Err(e) = self.step_then(s + 1 < steps) {
+            if let Err(e) = self.step_then(s + 1 < steps, None) {
                 self.ahead = None;
                 return Err(e);
             }
@@ -33,7 +41,11 @@ impl<const D: usize> System<D> {
 
     /// One step; with `more`, another step follows with nothing in between, so this one may
     /// end with the next one's first half ([`System::advance`]).
-    fn step_then(&mut self, more: bool) -> Result<(), DemError> {
+    fn step_then(
+        &mut self,
+        more: bool,
+        reduce_walls: Option<&mut dyn FnMut(&mut [crate::Wall<D>])>,
+    ) -> Result<(), DemError> {
         let dt = self.dt;
         let h = 0.5 * dt;
         let g0 = self.gravity.at(self.time);
@@ -125,6 +137,9 @@ impl<const D: usize> System<D> {
         let defer = vv && self.walls.is_empty() && self.numerical_damping == 0.0 && self.dense_selected();
         self.neighbors.dense.defer_unpack(defer);
         self.compute_forces();
+        if let Some(f) = reduce_walls {
+            f(&mut self.walls);
+        }
         let g1 = self.gravity.at(self.time);
         let numerical = self.apply_numerical_damping(&g1);
         let mut ke = 0.0;

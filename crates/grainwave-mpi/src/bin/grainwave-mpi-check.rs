@@ -1,12 +1,13 @@
 //! Runs the reference scenario ([`grainwave_mpi::scenario::frictional_box`]) decomposed over
 //! the ranks of `mpirun` and writes the end state (rank 0) for the tests to compare.
 //!
-//! `grainwave-mpi-check NX NY NZ STEPS EVERY OUT [--drop-history]`: EVERY > 0 shares the
-//! particles out at least every EVERY steps; `--drop-history` loses the contacts' history
-//! at each share-out (the tests check that this changes the result).
+//! `grainwave-mpi-check NX NY NZ STEPS EVERY OUT [--drop-history] [--free-piston]`: EVERY > 0
+//! shares the particles out at least every EVERY steps; `--drop-history` loses the
+//! contacts' history at each share-out (the tests check that this changes the result);
+//! `--free-piston` makes the top wall a free plate.
 use grainwave_dem::domain::{Comm, Decomposed};
 use grainwave_mpi::MpiComm;
-use grainwave_mpi::scenario::{EndState, frictional_box};
+use grainwave_mpi::scenario::{EndState, Piston, frictional_box_with};
 
 fn main() {
     let Some(comm) = MpiComm::init() else {
@@ -16,15 +17,20 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let num = |k: usize| -> u64 {
         args.get(k).and_then(|s| s.parse().ok()).unwrap_or_else(|| {
-            eprintln!("usage: grainwave-mpi-check NX NY NZ STEPS EVERY OUT [--drop-history]");
+            eprintln!("usage: grainwave-mpi-check NX NY NZ STEPS EVERY OUT [--drop-history] [--free-piston]");
             std::process::exit(2)
         })
     };
     let (nx, ny, nz, steps, every) = (num(0) as usize, num(1) as usize, num(2) as usize, num(3), num(4));
     let out = std::path::PathBuf::from(args.get(5).cloned().unwrap_or_default());
     let drop = args.iter().any(|a| a == "--drop-history");
+    let piston = if args.iter().any(|a| a == "--free-piston") {
+        Piston::Free
+    } else {
+        Piston::Driven
+    };
     let run = || -> Result<(), String> {
-        let b = frictional_box(nx, ny, nz, 7).map_err(|e| e.to_string())?;
+        let b = frictional_box_with(nx, ny, nz, 7, piston).map_err(|e| e.to_string())?;
         let mut d = Decomposed::new(comm, b).map_err(|e| e.to_string())?;
         d.share_out_every(every);
         d.drop_history_at_share_out(drop);
@@ -34,6 +40,7 @@ fn main() {
         let l = d.ledger();
         let e = d.total_energy();
         let wall_forces = d.wall_forces();
+        let wall_points = d.local().walls.iter().map(|w| w.point).collect();
         let report = d.rank_report();
         let stats = d.stats();
         let mut sum = [
@@ -48,6 +55,7 @@ fn main() {
                 contacts,
                 energy: [e, l.initial_j, l.work_in_j, l.dissipated_j],
                 wall_forces,
+                wall_points,
             };
             let tmp = out.with_extension("partial");
             std::fs::write(&tmp, st.to_text()).map_err(|e| format!("{}: {e}", tmp.display()))?;
