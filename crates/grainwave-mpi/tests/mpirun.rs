@@ -226,3 +226,52 @@ fn a_free_piston_moves_under_the_push_of_every_rank() {
         );
     }
 }
+
+/// `grainwave bench packing`'s system decomposed over 2 ranks: the kinetic and elastic
+/// energies of the undivided run (frictional, periodic in every axis: the ghosts include the
+/// periodic images).
+#[test]
+fn the_packing_benchmark_on_two_ranks_gives_the_undivided_energies() {
+    let file =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/bench/packing/packing.csv");
+    let opt = grainwave_sim::bench::PackingOptions {
+        steps: 20,
+        friction: 0.5,
+        ..Default::default()
+    };
+    let one = grainwave_sim::bench::packing(&file, &opt).unwrap();
+    let _one_at_a_time = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let o = Command::new("mpirun")
+        .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
+        .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+        .args(["-np", "2", env!("CARGO_BIN_EXE_grainwave-mpi-check"), "--bench"])
+        .arg(&file)
+        .args(["20", "0.5"])
+        .output()
+        .expect("mpirun");
+    let log = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{log}{}", String::from_utf8_lossy(&o.stderr));
+    let r: serde_json::Value = serde_json::from_str(log.trim()).unwrap();
+    let num = |k: &str| r[k].as_f64().unwrap_or_else(|| panic!("{k} in {r}"));
+    assert_eq!(r["ranks"], 2);
+    assert_eq!(r["particles"], 108_000);
+    let ghosts: f64 = r["rank_ghosts"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|g| g.as_f64().unwrap())
+        .sum();
+    assert!(ghosts > 1000.0, "{r}");
+    for (k, v) in [
+        ("kinetic_energy_j", one.kinetic_energy_j),
+        ("rotational_energy_j", one.rotational_energy_j),
+        ("elastic_energy_j", one.elastic_energy_j),
+    ] {
+        assert!(
+            (num(k) - v).abs() <= 1e-12 * v.abs(),
+            "{k}: {} on 2 ranks vs {v}",
+            num(k)
+        );
+    }
+    assert!(num("relative_energy_error") < 1e-5, "{r}");
+}

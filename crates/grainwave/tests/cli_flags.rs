@@ -165,6 +165,20 @@ fn several_mpi_ranks_are_refused_before_anything_is_written() {
         );
         assert!(!tmp.path().join("r").exists());
     }
+    // the default build has no MPI: `bench packing` under mpirun says how to get it
+    let o = Command::new(env!("CARGO_BIN_EXE_grainwave"))
+        .args(["bench", "packing", "no-such.csv"])
+        .env("OMPI_COMM_WORLD_SIZE", "2")
+        .current_dir(tmp.path())
+        .output()
+        .unwrap();
+    let t = text(&o)
+        .replace('│', " ")
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    assert!(!o.status.success(), "{t}");
+    assert!(t.contains("has no MPI") && t.contains("--features mpi"), "{t}");
     let o = Command::new(env!("CARGO_BIN_EXE_grainwave"))
         .args(["run", scenario, "--out", "r", "-q"])
         .env("OMPI_COMM_WORLD_SIZE", "1")

@@ -1,9 +1,8 @@
 //! The decomposed run: a rank's local system, its ghosts, and the share-outs.
 use super::Comm;
-use super::pack::{Body, body_words, contact_words, push_contact, read_contact, update_words};
+use super::pack::{Body, update_words};
 use super::slabs::Slabs;
-use crate::{ContactState, DemError, SimBox, System, SystemBuilder, WallMotion};
-use std::collections::HashMap;
+use crate::{DemError, SimBox, System, SystemBuilder, WallMotion};
 
 /// Counters of a decomposed run on this rank.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -35,29 +34,29 @@ pub struct RankState<const D: usize> {
 
 /// A system shared out over the ranks of a [`Comm`] (see the [module docs](super)).
 pub struct Decomposed<const D: usize, C: Comm> {
-    comm: C,
-    blueprint: SystemBuilder<D>,
-    global_box: SimBox<D>,
-    slabs: Slabs,
-    skin: f64,
-    sys: System<D>,
+    pub(super) comm: C,
+    pub(super) blueprint: SystemBuilder<D>,
+    pub(super) global_box: SimBox<D>,
+    pub(super) slabs: Slabs,
+    pub(super) skin: f64,
+    pub(super) sys: System<D>,
     /// per destination rank: (owned slot, shift along the axis) of the ghosts it holds
-    send: Vec<Vec<(u32, f64)>>,
+    pub(super) send: Vec<Vec<(u32, f64)>>,
     /// owned positions at the last share-out
-    ref_pos: Vec<[f64; D]>,
-    carried: [f64; 2],
-    initial_j: f64,
-    every: u64,
-    last_share_step: u64,
-    lanes: bool,
-    drop_history: bool,
+    pub(super) ref_pos: Vec<[f64; D]>,
+    pub(super) carried: [f64; 2],
+    pub(super) initial_j: f64,
+    pub(super) every: u64,
+    pub(super) last_share_step: u64,
+    pub(super) lanes: bool,
+    pub(super) drop_history: bool,
     /// free or servo walls: each step sums the walls' forces over the ranks inside the step
     /// (every rank's walls then carry the whole force)
-    walls_global: bool,
-    stats: DecompositionStats,
+    pub(super) walls_global: bool,
+    pub(super) stats: DecompositionStats,
 }
 
-fn invalid(m: impl Into<String>) -> DemError {
+pub(super) fn invalid(m: impl Into<String>) -> DemError {
     DemError::invalid("ranks", m)
 }
 
@@ -127,15 +126,11 @@ impl<const D: usize, C: Comm> Decomposed<D, C> {
             stats: DecompositionStats::default(),
         };
         let walls = d.blueprint.walls().to_vec();
-        d.share_out(
-            mine,
-            Default::default(),
-            Default::default(),
+        let carry = super::share_out::Carry {
             walls,
-            0.0,
-            0,
-            Vec::new(),
-        )?;
+            ..Default::default()
+        };
+        d.share_out(mine, carry)?;
         d.initial_j = d.total_energy();
         Ok(d)
     }
@@ -157,7 +152,7 @@ impl<const D: usize> EmptyLike<D> for SystemBuilder<D> {
     }
 }
 
-fn body_of<const D: usize>(p: &crate::Particles<D>, i: usize) -> Body<D> {
+pub(super) fn body_of<const D: usize>(p: &crate::Particles<D>, i: usize) -> Body<D> {
     let (omega, torque) = match p.rot.as_ref() {
         Some(r) => (
             std::array::from_fn(|c| r.omega[c].get(i).copied().unwrap_or(0.0)),
@@ -294,7 +289,7 @@ impl<const D: usize, C: Comm> Decomposed<D, C> {
     }
 
     /// Sends the owned particles' state to the ranks that hold them as ghosts.
-    fn update_ghosts(&mut self) {
+    pub(super) fn update_ghosts(&mut self) {
         let size = self.comm.size();
         let w = update_words(D);
         let axis = self.slabs.axis;
@@ -333,341 +328,10 @@ impl<const D: usize, C: Comm> Decomposed<D, C> {
         }
         debug_assert_eq!(slot, p.len());
     }
-
-    /// Shares out the current state anew (see the module docs).
-    fn redistribute(&mut self) -> Result<(), DemError> {
-        let p = &self.sys.particles;
-        let owned = self.sys.owned();
-        let mine: Vec<Body<D>> = (0..owned).map(|i| body_of(p, i)).collect();
-        let handover = self.sys.contact_handover();
-        let walls = self.sys.walls.clone();
-        let t = self.sys.totals();
-        // the last evaluation's totals and wall forces, summed: rank 0 takes them over
-        let mut totals = vec![t.elastic_energy_j, t.wall_power_w, t.damping_power_w];
-        if !self.walls_global {
-            totals.extend(walls.iter().flat_map(|w| w.force));
-        }
-        self.comm.sum(&mut totals);
-        let ledger = self.sys.ledger();
-        self.carried[0] += ledger.work_in_j;
-        self.carried[1] += ledger.dissipated_j;
-        let (time, step) = (self.sys.time, self.sys.step_count);
-        self.share_out(mine, handover, p.tag[..owned].to_vec(), walls, time, step, totals)
-    }
-
-    /// Routes `mine` (and the contacts of the particles `owned_tags`) to their owners under
-    /// rebalanced slabs and builds this rank's new local system.
-    #[allow(clippy::too_many_arguments)]
-    fn share_out(
-        &mut self,
-        mine: Vec<Body<D>>,
-        handover: crate::ContactHandover<D>,
-        owned_tags: Vec<u64>,
-        walls: Vec<crate::Wall<D>>,
-        time: f64,
-        step: u64,
-        totals: Vec<f64>,
-    ) -> Result<(), DemError> {
-        let size = self.comm.size();
-        let me = self.comm.rank();
-        let axis = self.slabs.axis;
-        // the open ends of the axis follow the particles
-        let finite = self.global_box.lo[axis].is_finite() && self.global_box.hi[axis].is_finite();
-        if !(self.slabs.periodic || finite) {
-            let mut e = [f64::NEG_INFINITY, f64::NEG_INFINITY];
-            for b in &mine {
-                e[0] = e[0].max(-b.pos[axis]);
-                e[1] = e[1].max(b.pos[axis]);
-            }
-            self.comm.max(&mut e);
-            self.slabs.lo = self.global_box.lo[axis].max(-e[0]);
-            self.slabs.hi = self.global_box.hi[axis].min(e[1].max(-e[0] + self.slabs.halo));
-        }
-        // load balance: equal counts per slab
-        let mut counts = vec![0.0; self.slabs.bins()];
-        for b in &mine {
-            counts[self.slabs.bin(b.pos[axis])] += 1.0;
-        }
-        self.comm.sum(&mut counts);
-        self.slabs.balance(&counts);
-        // where the local particles (owned and ghosts) go
-        let p = &self.sys.particles;
-        let owner_of: HashMap<u64, usize> = if handover.pairs.is_empty() && handover.walls.is_empty() {
-            HashMap::new()
-        } else {
-            (0..p.len())
-                .map(|i| (p.tag[i], self.slabs.owner(p.pos[axis][i])))
-                .collect()
-        };
-        let owned_set: std::collections::HashSet<u64> = owned_tags.iter().copied().collect();
-        // 1. the particles to their new owners
-        let bw = body_words(D);
-        let mut sends = vec![Vec::new(); size];
-        for mut b in mine {
-            b.pos[axis] = self.slabs.wrap(b.pos[axis]);
-            b.push(&mut sends[self.slabs.owner(b.pos[axis])]);
-        }
-        let got = self.comm.exchange(sends);
-        let mut bodies: Vec<Body<D>> = Vec::new();
-        for (r, words) in got.iter().enumerate() {
-            for rec in words.chunks_exact(bw) {
-                bodies.push(Body::read(rec));
-                if r != me && self.stats.share_outs > 0 {
-                    self.stats.migrated_in += 1;
-                }
-            }
-        }
-        bodies.sort_by_key(|b| b.tag);
-        // 2. the contacts: from the owner of the smaller id to the owners of both bodies
-        let cw = contact_words(D);
-        let mut sends = vec![Vec::new(); size];
-        if !self.drop_history {
-            for (a, b, s) in &handover.pairs {
-                if !owned_set.contains(a) {
-                    continue;
-                }
-                let (ra, rb) = (owner_of[a], owner_of[b]);
-                push_contact(*a, *b, s, &mut sends[ra]);
-                if rb != ra {
-                    push_contact(*a, *b, s, &mut sends[rb]);
-                }
-            }
-            for (w, t, s) in &handover.walls {
-                // walls: the flag bit 63 tells them from pairs
-                push_contact(*w as u64 | 1 << 63, *t, s, &mut sends[owner_of[t]]);
-            }
-        }
-        let got = self.comm.exchange(sends);
-        let mut pair_states: HashMap<(u64, u64), ContactState<D>> = HashMap::new();
-        let mut wall_states: HashMap<(u32, u64), ContactState<D>> = HashMap::new();
-        for words in &got {
-            for rec in words.chunks_exact(cw) {
-                let (a, b, s) = read_contact::<D>(rec);
-                if a >> 63 == 1 {
-                    wall_states.insert(((a & 0xffff_ffff) as u32, b), s);
-                } else {
-                    pair_states.insert((a, b), s);
-                }
-            }
-        }
-        // 3. the local order: along a Hilbert curve through the local box
-        let (lo_ax, hi_ax) = self.slabs.local_extent(me, self.skin);
-        let mut local_box = self.global_box;
-        local_box.lo[axis] = lo_ax;
-        local_box.hi[axis] = hi_ax;
-        local_box.periodic[axis] = false;
-        let mut tmp = crate::Particles::<D>::new();
-        for b in &bodies {
-            tmp.push(b.pos, b.vel, b.radius, b.mass, b.species);
-        }
-        let perm = crate::neighbor::order::hilbert_order(&tmp, &local_box);
-        drop(tmp);
-        let bodies: Vec<Body<D>> = perm.iter().map(|&k| bodies[k as usize]).collect();
-        // 4. the ghosts
-        self.send = vec![Vec::new(); size];
-        let mut sends = vec![Vec::new(); size];
-        for (k, b) in bodies.iter().enumerate() {
-            let x = b.pos[axis];
-            let (send, slabs) = (&mut self.send, &self.slabs);
-            slabs.ghost_targets(me, x, |r, shift| {
-                send[r].push((k as u32, shift));
-                let mut g = *b;
-                g.pos[axis] += shift;
-                g.push(&mut sends[r]);
-            });
-        }
-        let got = self.comm.exchange(sends);
-        let mut ghosts: Vec<Body<D>> = Vec::new();
-        for words in &got {
-            ghosts.extend(words.chunks_exact(bw).map(Body::read));
-        }
-        // 5. the local system
-        let mut b = self.blueprint.clone();
-        let walls_then = walls.clone();
-        *b.walls_mut() = walls;
-        b.simbox(local_box).skin(self.skin).ghosts(ghosts.len());
-        for (k, body) in bodies.iter().chain(&ghosts).enumerate() {
-            b.add_particle(body.pos, body.vel, body.radius, body.species, Some(body.mass));
-            b.set_particle_id(k, body.tag);
-            if body.fixed {
-                b.fix_particle(k);
-            }
-        }
-        let mut sys = b.build()?;
-        sys.time = time;
-        sys.step_count = step;
-        sys.set_frictional_lanes(self.lanes);
-        let first = self.stats.share_outs == 0;
-        if !first {
-            // the state of the step that just ended, forces included (the build's setup
-            // evaluation has the stored springs but not the step's velocities)
-            self.stats.contacts_attached += sys.attach_contacts(&pair_states, &wall_states) as u64;
-            for (k, body) in bodies.iter().chain(&ghosts).enumerate() {
-                write_state(&mut sys.particles, k, body);
-            }
-            let w = if me == 0 { 1.0 } else { 0.0 };
-            sys.set_last_totals(w * totals[0], w * totals[1], w * totals[2]);
-            if self.walls_global {
-                // every rank carries the walls' whole force and stiffness
-                for (wall, old) in sys.walls.iter_mut().zip(&walls_then) {
-                    wall.force = old.force;
-                    wall.stiffness = old.stiffness;
-                }
-            } else {
-                for (k, wall) in sys.walls.iter_mut().enumerate() {
-                    wall.force = std::array::from_fn(|c| w * totals[3 + k * D + c]);
-                }
-            }
-        }
-        self.ref_pos = bodies.iter().map(|b| b.pos).collect();
-        self.stats.owned = bodies.len();
-        self.stats.ghosts = ghosts.len();
-        self.stats.share_outs += 1;
-        self.last_share_step = step;
-        self.sys = sys;
-        if first {
-            // the build's forces on the ghosts lack their partners beyond the halo: the
-            // owners' complete ones
-            self.update_ghosts();
-            if self.walls_global {
-                sum_walls(&self.comm, &mut self.sys.walls);
-            }
-        }
-        Ok(())
-    }
-
-    /// Σ over the ranks of [`System::owned_energy`]: the undivided system's total energy [J].
-    pub fn total_energy(&self) -> f64 {
-        // the free walls' energy once, on rank 0
-        let walls = if self.comm.rank() == 0 {
-            0.0
-        } else {
-            self.sys.wall_energy()
-        };
-        let mut e = [self.sys.owned_energy() - walls];
-        self.comm.sum(&mut e);
-        e[0]
-    }
-
-    /// The energy ledger of the whole run [J]: initial energy, work in, dissipated (summed
-    /// over the ranks and over the local systems of every share-out).
-    pub fn ledger(&self) -> crate::system::EnergyLedger {
-        let l = self.sys.ledger();
-        let mut v = [self.carried[0] + l.work_in_j, self.carried[1] + l.dissipated_j];
-        self.comm.sum(&mut v);
-        crate::system::EnergyLedger {
-            initial_j: self.initial_j,
-            work_in_j: v[0],
-            dissipated_j: v[1],
-        }
-    }
-
-    /// |E(t) − E(0) − W_in + D| [J] over the whole system.
-    pub fn energy_error(&self) -> f64 {
-        let e = self.total_energy();
-        let l = self.ledger();
-        (e - l.initial_j - l.work_in_j + l.dissipated_j).abs()
-    }
-
-    /// Each wall's force from all particles, summed over the ranks [N].
-    pub fn wall_forces(&self) -> Vec<[f64; D]> {
-        let mut v: Vec<f64> = self.sys.walls.iter().flat_map(|w| w.force).collect();
-        if !self.walls_global {
-            self.comm.sum(&mut v);
-        }
-        v.chunks_exact(D).map(|c| std::array::from_fn(|k| c[k])).collect()
-    }
-
-    /// Every particle's state on rank 0, sorted by id (`None` on the other ranks).
-    pub fn gather(&self) -> Option<Vec<RankState<D>>> {
-        let w = 1 + 2 * D + 3;
-        let p = &self.sys.particles;
-        let mut out = Vec::with_capacity(self.sys.owned() * w);
-        for i in 0..self.sys.owned() {
-            let b = body_of(p, i);
-            out.push(b.tag);
-            out.extend(b.pos.iter().chain(&b.vel).chain(&b.omega).map(|x| x.to_bits()));
-        }
-        let mut sends = vec![Vec::new(); self.comm.size()];
-        sends[0] = out;
-        let got = self.comm.exchange(sends);
-        if self.comm.rank() != 0 {
-            return None;
-        }
-        let mut all: Vec<RankState<D>> = got
-            .iter()
-            .flat_map(|words| words.chunks_exact(w))
-            .map(|r| {
-                let f = |k: usize| f64::from_bits(r[k]);
-                RankState {
-                    tag: r[0],
-                    pos: std::array::from_fn(|c| self.global_box.wrap(c, f(1 + c))),
-                    vel: std::array::from_fn(|c| f(1 + D + c)),
-                    omega: std::array::from_fn(|c| f(1 + 2 * D + c)),
-                }
-            })
-            .collect();
-        all.sort_by_key(|s| s.tag);
-        Some(all)
-    }
-
-    /// The contacts' tangential state over all ranks on rank 0, keyed by ids (`None`
-    /// elsewhere): each pair once (from the owner of its smaller id).
-    pub fn gather_contacts(&self) -> Option<crate::ContactHandover<D>> {
-        let h = self.sys.contact_handover();
-        let owned: std::collections::HashSet<u64> = self.sys.particles.tag[..self.sys.owned()]
-            .iter()
-            .copied()
-            .collect();
-        let mut out = Vec::new();
-        for (a, b, s) in &h.pairs {
-            if owned.contains(a) {
-                push_contact(*a, *b, s, &mut out);
-            }
-        }
-        for (w, t, s) in &h.walls {
-            push_contact(*w as u64 | 1 << 63, *t, s, &mut out);
-        }
-        let mut sends = vec![Vec::new(); self.comm.size()];
-        sends[0] = out;
-        let got = self.comm.exchange(sends);
-        if self.comm.rank() != 0 {
-            return None;
-        }
-        let mut all = crate::ContactHandover::default();
-        for rec in got.iter().flat_map(|w| w.chunks_exact(contact_words(D))) {
-            let (a, b, s) = read_contact::<D>(rec);
-            if a >> 63 == 1 {
-                all.walls.push(((a & 0xffff_ffff) as u32, b, s));
-            } else {
-                all.pairs.push((a, b, s));
-            }
-        }
-        all.pairs.sort_by_key(|x| (x.0, x.1));
-        all.walls.sort_by_key(|x| (x.0, x.1));
-        Some(all)
-    }
-
-    /// Per rank (on rank 0): particles owned, ghosts held, seconds waited in the transport.
-    pub fn rank_report(&self) -> Option<Vec<[f64; 3]>> {
-        let mine = [
-            self.sys.owned() as f64,
-            (self.sys.particles.len() - self.sys.owned()) as f64,
-            self.comm.waited_s(),
-        ];
-        let mut sends = vec![Vec::new(); self.comm.size()];
-        sends[0] = mine.iter().map(|x| x.to_bits()).collect();
-        let got = self.comm.exchange(sends);
-        (self.comm.rank() == 0).then(|| {
-            got.iter()
-                .map(|w| std::array::from_fn(|k| f64::from_bits(w[k])))
-                .collect()
-        })
-    }
 }
 
 /// Each wall's force and stiffness summed over the ranks, on every rank.
-fn sum_walls<const D: usize, C: Comm>(comm: &C, walls: &mut [crate::Wall<D>]) {
+pub(super) fn sum_walls<const D: usize, C: Comm>(comm: &C, walls: &mut [crate::Wall<D>]) {
     let mut v: Vec<f64> = walls
         .iter()
         .flat_map(|w| w.force.into_iter().chain(std::iter::once(w.stiffness)))
@@ -679,7 +343,7 @@ fn sum_walls<const D: usize, C: Comm>(comm: &C, walls: &mut [crate::Wall<D>]) {
     }
 }
 
-fn write_state<const D: usize>(p: &mut crate::Particles<D>, i: usize, b: &Body<D>) {
+pub(super) fn write_state<const D: usize>(p: &mut crate::Particles<D>, i: usize, b: &Body<D>) {
     for c in 0..D {
         p.pos[c][i] = b.pos[c];
         p.vel[c][i] = b.vel[c];

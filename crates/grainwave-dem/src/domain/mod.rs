@@ -28,7 +28,9 @@
 //! (granular packings amplify round-off like any many-body system; see
 //! `docs/scaling.md`).
 mod decomposed;
+mod gather;
 mod pack;
+mod share_out;
 pub mod slabs;
 
 pub use decomposed::{Decomposed, DecompositionStats, RankState};

@@ -76,6 +76,10 @@ impl<const D: usize> Body<D> {
     }
 }
 
+/// A wall contact's first key in a contact record (wall index | this bit): tells it from a
+/// pair's.
+pub(super) const WALL_FLAG: u64 = 1 << 63;
+
 /// Words per contact record: two keys and the state.
 pub(super) const fn contact_words(d: usize) -> usize {
     2 + 2 * d + 1

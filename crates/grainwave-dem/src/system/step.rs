@@ -4,6 +4,9 @@ use crate::integrator::kernels;
 use crate::particles::Rotation;
 use crate::{DemError, Integrator, forces};
 
+/// What [`System::step_with_walls`] calls on the walls after the force evaluation.
+type WallHook<'a, const D: usize> = &'a mut dyn FnMut(&mut [crate::Wall<D>]);
+
 impl<const D: usize> System<D> {
     /// Advances the system by one time step.
     pub fn step(&mut self) -> Result<(), DemError> {
@@ -14,7 +17,7 @@ impl<const D: usize> System<D> {
     /// force evaluation, before anything reads the walls' forces: a decomposed run
     /// ([`crate::domain`]) sums each wall's force and stiffness over its ranks there, so
     /// that free and servo walls move under the push of all particles.
-    pub fn step_with_walls(&mut self, walls: &mut dyn FnMut(&mut [crate::Wall<D>])) -> Result<(), DemError> {
+    pub fn step_with_walls(&mut self, walls: WallHook<'_, D>) -> Result<(), DemError> {
         self.step_then(false, Some(walls))
     }
 
@@ -41,11 +44,7 @@ impl<const D: usize> System<D> {
 
     /// One step; with `more`, another step follows with nothing in between, so this one may
     /// end with the next one's first half ([`System::advance`]).
-    fn step_then(
-        &mut self,
-        more: bool,
-        reduce_walls: Option<&mut dyn FnMut(&mut [crate::Wall<D>])>,
-    ) -> Result<(), DemError> {
+    fn step_then(&mut self, more: bool, reduce_walls: Option<WallHook<'_, D>>) -> Result<(), DemError> {
         let dt = self.dt;
         let h = 0.5 * dt;
         let g0 = self.gravity.at(self.time);

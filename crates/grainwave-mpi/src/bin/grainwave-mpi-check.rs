@@ -5,6 +5,9 @@
 //! shares the particles out at least every EVERY steps; `--drop-history` loses the
 //! contacts' history at each share-out (the tests check that this changes the result);
 //! `--free-piston` makes the top wall a free plate.
+//!
+//! `grainwave-mpi-check --bench PACKING STEPS FRICTION`: `grainwave bench packing` decomposed
+//! ([`grainwave_sim::bench_ranks::packing_ranks`]), its JSON on rank 0's stdout.
 use grainwave_dem::domain::{Comm, Decomposed};
 use grainwave_mpi::MpiComm;
 use grainwave_mpi::scenario::{EndState, Piston, frictional_box_with};
@@ -15,6 +18,10 @@ fn main() {
         std::process::exit(2);
     };
     let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.first().map(String::as_str) == Some("--bench") {
+        bench(comm, &args[1..]);
+        return;
+    }
     let num = |k: usize| -> u64 {
         args.get(k).and_then(|s| s.parse().ok()).unwrap_or_else(|| {
             eprintln!("usage: grainwave-mpi-check NX NY NZ STEPS EVERY OUT [--drop-history] [--free-piston]");
@@ -76,5 +83,29 @@ fn main() {
     if let Err(e) = run() {
         eprintln!("error: {e}");
         std::process::exit(1);
+    }
+}
+
+fn bench(comm: MpiComm, args: &[String]) {
+    let (Some(file), Some(steps), Some(mu)) = (
+        args.first(),
+        args.get(1).and_then(|s| s.parse().ok()),
+        args.get(2).and_then(|s| s.parse().ok()),
+    ) else {
+        eprintln!("usage: grainwave-mpi-check --bench PACKING STEPS FRICTION");
+        std::process::exit(2)
+    };
+    let opt = grainwave_sim::bench::PackingOptions {
+        steps,
+        friction: mu,
+        ..Default::default()
+    };
+    match grainwave_sim::bench_ranks::packing_ranks(std::path::Path::new(file), &opt, comm) {
+        Ok(Some(r)) => println!("{}", serde_json::to_string(&r).expect("serialisable")),
+        Ok(None) => {}
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::exit(1)
+        }
     }
 }

@@ -1,6 +1,7 @@
-//! Started by `mpirun -np N` (N > 1): this build runs one process on the threads of one
-//! machine, so N copies would each run the whole command and write the same files. Refused,
-//! with what to do instead, until MPI runs land (issue 20).
+//! Started by `mpirun -np N` (N > 1): every command but `bench packing` in a build with the
+//! `mpi` feature runs one process on the threads of one machine, so N copies would each run
+//! the whole command and write the same files. Refused, with what to do instead
+//! (docs/scaling.md).
 
 /// The launchers' variables that give the number of ranks: Open MPI, MPICH/Intel MPI (PMI),
 /// MPICH's Hydra.
@@ -23,9 +24,16 @@ pub fn refuse_several_ranks() -> miette::Result<()> {
     if let Some((n, var)) = launched_ranks(|v| std::env::var(v).ok()) {
         miette::bail!(
             help = "run one process: `grainwave run SCENARIO --threads N` uses the cores of one machine; for many \
-                    scenarios on a cluster, `grainwave sweep ... --slurm` runs each variant as an array task (docs/cluster.md)",
-            "grainwave was started as one of {n} MPI ranks ({var}={n}), but it has no MPI support yet: \
-             each rank would run the whole command and write the same files"
+                    scenarios on a cluster, `grainwave sweep ... --slurm` runs each variant as an array task (docs/cluster.md); \
+                    on MPI ranks today: `grainwave bench packing` in a build with `cargo build --release --features mpi` \
+                    (docs/scaling.md)",
+            "grainwave was started as one of {n} MPI ranks ({var}={n}), but this command runs as one process \
+             (and this build {}): each rank would run the whole command and write the same files",
+            if cfg!(feature = "mpi") {
+                "has MPI for `bench packing` only"
+            } else {
+                "has no MPI"
+            }
         );
     }
     Ok(())
