@@ -275,3 +275,105 @@ fn the_packing_benchmark_on_two_ranks_gives_the_undivided_energies() {
     }
     assert!(num("relative_energy_error") < 1e-5, "{r}");
 }
+
+/// Runs the check binary and returns (success, output, whether the end state was written).
+fn mpirun_raw(ranks: usize, extra: &[&str]) -> (bool, String, bool) {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = std::env::temp_dir().join(format!(
+        "grainwave-mpirun-raw-{}-{}",
+        std::process::id(),
+        extra.join("_")
+    ));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("end.txt");
+    let o = Command::new("mpirun")
+        .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
+        .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+        .args([
+            "-np",
+            &ranks.to_string(),
+            env!("CARGO_BIN_EXE_grainwave-mpi-check"),
+        ])
+        .args(["25", "14", "12", "50", "0"])
+        .arg(&out)
+        .args(extra)
+        .output()
+        .expect("mpirun");
+    let log = format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let written = out.exists() || out.with_extension("partial").exists();
+    std::fs::remove_dir_all(&dir).ok();
+    (o.status.success(), log, written)
+}
+
+#[test]
+fn a_failing_rank_stops_every_rank_and_nothing_is_written() {
+    // particle 24 ends the first row along x (x ≈ 0.98 L): rank 1 owns it and fails at the
+    // first step
+    let (ok, log, written) = mpirun_raw(2, &["--fling", "24"]);
+    assert!(!ok, "{log}");
+    assert!(!written, "{log}");
+    assert!(
+        log.contains("rank 1: particle 24 moved"),
+        "the failing rank's own message: {log}"
+    );
+    assert!(
+        log.contains("rank 0:") && log.contains("rank 1 stopped with an error at step 1"),
+        "{log}"
+    );
+}
+
+#[test]
+fn a_rank_that_dies_stops_the_others_and_nothing_is_written() {
+    let (ok, log, written) = mpirun_raw(2, &["--die", "1"]);
+    assert!(!ok, "{log}");
+    assert!(!written, "{log}");
+}
+
+/// Checkpoints written on 2 ranks restore on 3 ranks and on one process with the same bits,
+/// and continue as the undivided run; a checkpoint of another box is refused.
+#[test]
+fn checkpoints_move_between_rank_counts() {
+    let dir = std::env::temp_dir().join(format!("grainwave-mpirun-cp-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let cp = dir.join("cp.npz");
+    let cps = cp.to_str().unwrap();
+    let (at_700, _) = mpirun(2, 700, 50, &["--checkpoint", cps]);
+    assert!(cp.exists());
+    // on 3 ranks, no step: the restored state is the written one, bit for bit
+    let (restored, log) = mpirun(3, 0, 50, &["--resume", cps]);
+    assert_eq!(restored.particles, at_700.particles, "{log}");
+    assert_eq!(restored.contacts, at_700.contacts, "{log}");
+    // on one process
+    let file = grainwave_sim::checkpoint::read(&cp).unwrap();
+    let mut sys = frictional_box_with(NX, NY, NZ, 7, Piston::Driven)
+        .unwrap()
+        .build()
+        .unwrap();
+    sys.restore(&file.checkpoint).unwrap();
+    let one = EndState::of_system(&sys);
+    assert_eq!(one.particles, at_700.particles);
+    assert_eq!(one.contacts, at_700.contacts);
+    // and on: 800 more steps on 3 ranks and on one process follow the undivided 1,500 steps
+    let r = reference(1500);
+    let (st, log) = mpirun(3, 800, 50, &["--resume", cps]);
+    assert_close(&compare(&r, &st), &format!("resumed on 3 ranks\n{log}"));
+    sys.advance(800).unwrap();
+    assert_close(&compare(&r, &EndState::of_system(&sys)), "resumed on one process");
+    let (e1, e2) = (ledger_error(&r.energy), ledger_error(&st.energy));
+    assert!(
+        e2 <= 1.01 * e1 + 1e-12 * r.energy[1].abs(),
+        "ledger error {e2:e} J vs {e1:e} J after resuming"
+    );
+    // another scenario's checkpoint: refused with the reason
+    let mut other = frictional_box_with(NX - 1, NY, NZ, 7, Piston::Driven)
+        .unwrap()
+        .build()
+        .unwrap();
+    let e = other.restore(&file.checkpoint).unwrap_err().to_string();
+    assert!(e.contains("checkpoint"), "{e}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -67,6 +67,69 @@ impl<const D: usize, C: Comm> Decomposed<D, C> {
     /// # Errors
     /// As [`SystemBuilder::build`]; also when the box cannot be split over the ranks.
     pub fn new(comm: C, mut builder: SystemBuilder<D>) -> Result<Self, DemError> {
+        let all = builder.take_particles();
+        let (me, size) = (comm.rank(), comm.size());
+        // a disjoint first split (every size-th particle), routed to the owners below
+        let mine: Vec<Body<D>> = (me..all.len()).step_by(size).map(|i| body_of(&all, i)).collect();
+        let mut d = Self::prepare(comm, builder, &all)?;
+        drop(all);
+        let walls = d.blueprint.walls().to_vec();
+        let carry = super::share_out::Carry {
+            walls,
+            ..Default::default()
+        };
+        d.share_out(mine, carry)?;
+        d.initial_j = d.total_energy();
+        Ok(d)
+    }
+
+    /// Continues the undivided system `sys` (e.g. restored from a checkpoint written on any
+    /// number of ranks, [`Decomposed::gather_system`]) on the ranks of `comm`; `builder` is
+    /// the scenario's (for the laws, species and settings). Every rank passes the same
+    /// system. The particles, contact histories, walls, clock, last forces and energy ledger
+    /// carry over bit for bit.
+    ///
+    /// # Errors
+    /// As [`Decomposed::new`].
+    pub fn resume(comm: C, mut builder: SystemBuilder<D>, sys: System<D>) -> Result<Self, DemError> {
+        builder.take_particles();
+        let (me, size) = (comm.rank(), comm.size());
+        let p = &sys.particles;
+        let mine: Vec<Body<D>> = (me..p.len()).step_by(size).map(|i| body_of(p, i)).collect();
+        let mut d = Self::prepare(comm, builder, p)?;
+        let t = sys.totals();
+        let mut totals = vec![t.elastic_energy_j, t.wall_power_w, t.damping_power_w];
+        if !d.walls_global {
+            totals.extend(sys.walls.iter().flat_map(|w| w.force));
+        }
+        let carry = super::share_out::Carry {
+            handover: sys.contact_handover(),
+            owned_tags: mine.iter().map(|b| b.tag).collect(),
+            walls: sys.walls.clone(),
+            time: sys.time,
+            step: sys.step_count,
+            totals,
+        };
+        let ledger = *sys.ledger();
+        // the share-out reads where the contacts' bodies are from the system it replaces,
+        // and puts the whole carried state (forces included) into the new one
+        d.sys = sys;
+        d.stats.share_outs = 1;
+        d.share_out(mine, carry)?;
+        d.stats = DecompositionStats {
+            share_outs: 1,
+            migrated_in: 0,
+            ..d.stats
+        };
+        d.initial_j = ledger.initial_j;
+        if me == 0 {
+            d.carried = [ledger.work_in_j, ledger.dissipated_j];
+        }
+        Ok(d)
+    }
+
+    /// A decomposition of `all`'s box over the ranks, before any share-out.
+    fn prepare(comm: C, builder: SystemBuilder<D>, all: &crate::Particles<D>) -> Result<Self, DemError> {
         if D < 2 {
             return Err(invalid("a decomposed run needs dimension 2 or 3"));
         }
@@ -76,9 +139,7 @@ impl<const D: usize, C: Comm> Decomposed<D, C> {
                 .walls()
                 .iter()
                 .any(|w| w.is_free() || matches!(w.motion, WallMotion::Servo(_)));
-        let all = builder.take_particles();
-        let n = all.len();
-        if n == 0 {
+        if all.is_empty() {
             return Err(invalid("no particles to share out"));
         }
         let skin = builder.skin_m().unwrap_or(0.2 * all.min_radius());
@@ -103,11 +164,7 @@ impl<const D: usize, C: Comm> Decomposed<D, C> {
             .unwrap_or(0);
         let (lo, hi) = ext(axis);
         let slabs = Slabs::equal(axis, lo, hi, global_box.periodic[axis], halo, size).map_err(invalid)?;
-        let me = comm.rank();
-        // a disjoint first split (every size-th particle), routed to the owners below
-        let mine: Vec<Body<D>> = (me..n).step_by(size).map(|i| body_of(&all, i)).collect();
-        drop(all);
-        let mut d = Decomposed {
+        Ok(Decomposed {
             comm,
             sys: builder.clone().build_empty_like()?,
             blueprint: builder,
@@ -124,15 +181,7 @@ impl<const D: usize, C: Comm> Decomposed<D, C> {
             drop_history: false,
             walls_global,
             stats: DecompositionStats::default(),
-        };
-        let walls = d.blueprint.walls().to_vec();
-        let carry = super::share_out::Carry {
-            walls,
-            ..Default::default()
-        };
-        d.share_out(mine, carry)?;
-        d.initial_j = d.total_energy();
-        Ok(d)
+        })
     }
 }
 

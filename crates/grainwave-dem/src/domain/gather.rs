@@ -1,7 +1,9 @@
 //! What a decomposed run reports: sums over the ranks and states gathered on rank 0.
 use super::Comm;
-use super::decomposed::{Decomposed, RankState, body_of};
-use super::pack::{WALL_FLAG, contact_words, push_contact, read_contact};
+use super::decomposed::{Decomposed, RankState, body_of, write_state};
+use super::pack::{Body, WALL_FLAG, body_words, contact_words, push_contact, read_contact};
+use crate::{DemError, System};
+use std::collections::HashMap;
 
 impl<const D: usize, C: Comm> Decomposed<D, C> {
     /// Σ over the ranks of [`crate::System::owned_energy`]: the undivided system's total energy [J].
@@ -131,5 +133,73 @@ impl<const D: usize, C: Comm> Decomposed<D, C> {
                 .map(|w| std::array::from_fn(|k| f64::from_bits(w[k])))
                 .collect()
         })
+    }
+
+    /// The whole system assembled on rank 0 (`None` on the others): every particle with its
+    /// state and last forces, every contact's history, the walls, clock, last totals and the
+    /// run's energy ledger, bit for bit, in an undivided [`System`] whose
+    /// [`System::checkpoint`] continues on any number of ranks ([`Decomposed::resume`]) or on
+    /// one process. Every rank calls it.
+    ///
+    /// # Errors
+    /// As [`crate::SystemBuilder::build`] (on rank 0).
+    pub fn gather_system(&self) -> Result<Option<System<D>>, DemError> {
+        let p = &self.sys.particles;
+        let mut out = Vec::with_capacity(self.sys.owned() * body_words(D));
+        for i in 0..self.sys.owned() {
+            let mut b = body_of(p, i);
+            b.pos = std::array::from_fn(|c| self.global_box.wrap(c, b.pos[c]));
+            b.push(&mut out);
+        }
+        let mut sends = vec![Vec::new(); self.comm.size()];
+        sends[0] = out;
+        let got = self.comm.exchange(sends);
+        let contacts = self.gather_contacts();
+        let t = self.sys.totals();
+        let mut totals = vec![t.elastic_energy_j, t.wall_power_w, t.damping_power_w];
+        totals.extend(self.sys.walls.iter().flat_map(|w| w.force));
+        let mut sum = totals.clone();
+        self.comm.sum(&mut sum);
+        let ledger = self.ledger();
+        let Some(contacts) = contacts else { return Ok(None) };
+        let mut bodies: Vec<Body<D>> = got
+            .iter()
+            .flat_map(|w| w.chunks_exact(body_words(D)))
+            .map(Body::read)
+            .collect();
+        bodies.sort_by_key(|b| b.tag);
+        let mut b = self.blueprint.clone();
+        *b.walls_mut() = self.sys.walls.clone();
+        b.simbox(self.global_box).skin(self.skin);
+        for (k, body) in bodies.iter().enumerate() {
+            b.add_particle(body.pos, body.vel, body.radius, body.species, Some(body.mass));
+            b.set_particle_id(k, body.tag);
+            if body.fixed {
+                b.fix_particle(k);
+            }
+        }
+        let mut sys = b.build()?;
+        sys.time = self.sys.time;
+        sys.step_count = self.sys.step_count;
+        sys.set_frictional_lanes(self.lanes);
+        let pairs: HashMap<(u64, u64), crate::ContactState<D>> =
+            contacts.pairs.iter().map(|(a, b, s)| ((*a, *b), *s)).collect();
+        let walls: HashMap<(u32, u64), crate::ContactState<D>> =
+            contacts.walls.iter().map(|(w, t, s)| ((*w, *t), *s)).collect();
+        sys.attach_contacts(&pairs, &walls);
+        // the bodies went in by id; the build may have sorted them along a Hilbert curve
+        let slot: HashMap<u64, usize> = (0..sys.particles.len())
+            .map(|i| (sys.particles.tag[i], i))
+            .collect();
+        for body in &bodies {
+            write_state(&mut sys.particles, slot[&body.tag], body);
+        }
+        let tot = if self.walls_global { &totals } else { &sum };
+        sys.set_last_totals(sum[0], sum[1], sum[2]);
+        for (k, w) in sys.walls.iter_mut().enumerate() {
+            w.force = std::array::from_fn(|c| tot[3 + k * D + c]);
+        }
+        sys.set_ledger(ledger);
+        Ok(Some(sys))
     }
 }

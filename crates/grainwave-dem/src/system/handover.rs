@@ -165,6 +165,12 @@ impl<const D: usize> System<D> {
         self.totals.damping_power_w = damping_power_w;
     }
 
+    /// Sets the energy ledger (a system assembled from the ranks of a decomposed run takes
+    /// the run's: [`crate::domain::Decomposed::gather_system`]).
+    pub fn set_ledger(&mut self, ledger: super::EnergyLedger) {
+        self.ledger = ledger;
+    }
+
     /// This rank's share of the total energy [J]: the kinetic (translational and rotational)
     /// and gravitational energy of the particles it owns, the free walls' energy, and its
     /// share of the contacts' elastic energy (half of each contact with a ghost). Summed over

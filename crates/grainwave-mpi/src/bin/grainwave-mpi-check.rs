@@ -4,7 +4,12 @@
 //! `grainwave-mpi-check NX NY NZ STEPS EVERY OUT [--drop-history] [--free-piston]`: EVERY > 0
 //! shares the particles out at least every EVERY steps; `--drop-history` loses the
 //! contacts' history at each share-out (the tests check that this changes the result);
-//! `--free-piston` makes the top wall a free plate.
+//! `--free-piston` makes the top wall a free plate; `--fling ID` gives particle ID a speed of
+//! 1 km/s (its rank's step fails: the tests check that every rank stops); `--die RANK` makes
+//! that rank exit at step 10 without a word (as a killed process); `--checkpoint PATH` writes
+//! the whole state at the end as a checkpoint (rank 0, `grainwave_sim::checkpoint`);
+//! `--resume PATH` continues such a checkpoint (written on any number of ranks) for STEPS
+//! more steps.
 //!
 //! `grainwave-mpi-check --bench PACKING STEPS FRICTION`: `grainwave bench packing` decomposed
 //! ([`grainwave_sim::bench_ranks::packing_ranks`]), its JSON on rank 0's stdout.
@@ -31,17 +36,59 @@ fn main() {
     let (nx, ny, nz, steps, every) = (num(0) as usize, num(1) as usize, num(2) as usize, num(3), num(4));
     let out = std::path::PathBuf::from(args.get(5).cloned().unwrap_or_default());
     let drop = args.iter().any(|a| a == "--drop-history");
+    let flag = |name: &str| -> Option<u64> {
+        args.iter()
+            .position(|a| a == name)
+            .and_then(|k| args.get(k + 1))
+            .and_then(|v| v.parse().ok())
+    };
+    let (fling, die) = (flag("--fling"), flag("--die"));
+    let path_after = |name: &str| -> Option<std::path::PathBuf> {
+        args.iter()
+            .position(|a| a == name)
+            .and_then(|k| args.get(k + 1))
+            .map(std::path::PathBuf::from)
+    };
+    let (write_cp, resume) = (path_after("--checkpoint"), path_after("--resume"));
     let piston = if args.iter().any(|a| a == "--free-piston") {
         Piston::Free
     } else {
         Piston::Driven
     };
     let run = || -> Result<(), String> {
-        let b = frictional_box_with(nx, ny, nz, 7, piston).map_err(|e| e.to_string())?;
-        let mut d = Decomposed::new(comm, b).map_err(|e| e.to_string())?;
+        let mut b = frictional_box_with(nx, ny, nz, 7, piston).map_err(|e| e.to_string())?;
+        if let Some(id) = fling {
+            b.particles_mut().vel[0][id as usize] = 1000.0;
+        }
+        let mut d = match &resume {
+            None => Decomposed::new(comm, b).map_err(|e| e.to_string())?,
+            Some(path) => {
+                let file = grainwave_sim::checkpoint::read(path).map_err(|e| e.to_string())?;
+                let mut sys = b.clone().build().map_err(|e| e.to_string())?;
+                sys.restore(&file.checkpoint).map_err(|e| e.to_string())?;
+                Decomposed::resume(comm, b, sys).map_err(|e| e.to_string())?
+            }
+        };
         d.share_out_every(every);
         d.drop_history_at_share_out(drop);
-        d.advance(steps).map_err(|e| e.to_string())?;
+        for s in 0..steps {
+            if die == Some(d.comm().rank() as u64) && s == 10 {
+                std::process::exit(9);
+            }
+            d.step().map_err(|e| format!("rank {}: {e}", d.comm().rank()))?;
+        }
+        if let Some(path) = &write_cp
+            && let Some(sys) = d.gather_system().map_err(|e| e.to_string())?
+        {
+            let file = grainwave_sim::checkpoint::CheckpointFile {
+                checkpoint: sys.checkpoint(),
+                physics: Vec::new(),
+                scenario: "grainwave-mpi-check".into(),
+                threads: 1,
+                version: env!("CARGO_PKG_VERSION").into(),
+            };
+            grainwave_sim::checkpoint::write(path, &file).map_err(|e| e.to_string())?;
+        }
         let particles = d.gather();
         let contacts = d.gather_contacts();
         let l = d.ledger();
