@@ -43,18 +43,19 @@ slurm_part() {
   fi
   scripts/slurm-test.sh target/release/grainwave
 }
-mpi_part() {
-  echo "== cargo test -p grainwave-mpi --features mpi (mpirun -np 2 and 3)"
+# The MPI tests run inside the one workspace test build (feature grainwave-mpi/mpi), so they
+# share its compiled crates; without MPI the workspace is tested without the feature.
+mpi_features() {
   if ! command -v mpirun >/dev/null 2>&1 || ! command -v mpicc >/dev/null 2>&1 \
     || ! ls /usr/lib/llvm-*/lib/libclang*.so* >/dev/null 2>&1; then
     if [ "${GRAINWAVE_REQUIRE_MPI:-0}" = 1 ]; then
       echo "error: the MPI tests need mpirun, mpicc and libclang (apt-get install -y openmpi-bin libopenmpi-dev libclang-dev), and GRAINWAVE_REQUIRE_MPI=1" >&2
       exit 1
     fi
-    echo "warning: no mpirun/mpicc/libclang: the MPI tests were NOT run (apt-get install -y openmpi-bin libopenmpi-dev libclang-dev)" >&2
+    echo "warning: no mpirun/mpicc/libclang: the MPI tests (crates/grainwave-mpi, mpirun -np 2 and 3) will NOT run (apt-get install -y openmpi-bin libopenmpi-dev libclang-dev)" >&2
     return 0
   fi
-  cargo test --locked --release -p grainwave-mpi --features mpi
+  echo "--features grainwave-mpi/mpi"
 }
 
 if [ "$what" = --slurm ]; then
@@ -64,7 +65,8 @@ if [ "$what" = --slurm ]; then
 fi
 
 if [ "$what" != --python ]; then
-  echo "== cargo test --workspace --locked --release"
+  mpi=$(mpi_features)
+  echo "== cargo test --workspace --locked --release $mpi"
   if ! command -v chromium >/dev/null 2>&1 && [ -z "${GRAINWAVE_CHROMIUM:-}" ]; then
     if [ "${GRAINWAVE_REQUIRE_BROWSER:-0}" = 1 ]; then
       echo "error: chromium not found and GRAINWAVE_REQUIRE_BROWSER=1 (apt-get install -y chromium)" >&2
@@ -72,8 +74,8 @@ if [ "$what" != --python ]; then
     fi
     echo "warning: no chromium: the dashboard's browser tests will NOT run (apt-get install -y chromium)" >&2
   fi
-  cargo test --workspace --locked --release
-  mpi_part
+  # shellcheck disable=SC2086 # $mpi is empty or one flag and its value
+  cargo test --workspace --locked --release $mpi
   # files over ~600 lines and functions over ~150 need their reason in docs/developing.md
   if command -v python3 >/dev/null 2>&1; then
     echo "== scripts/sizes.py --check"

@@ -54,6 +54,29 @@ pub trait Comm {
     }
 }
 
+/// A borrowed transport is one too (the caller keeps it, e.g. to wait for every rank's
+/// message after an error).
+impl<T: Comm + ?Sized> Comm for &T {
+    fn rank(&self) -> usize {
+        (**self).rank()
+    }
+    fn size(&self) -> usize {
+        (**self).size()
+    }
+    fn sum(&self, v: &mut [f64]) {
+        (**self).sum(v)
+    }
+    fn max(&self, v: &mut [f64]) {
+        (**self).max(v)
+    }
+    fn exchange(&self, send: Vec<Vec<u64>>) -> Vec<Vec<u64>> {
+        (**self).exchange(send)
+    }
+    fn waited_s(&self) -> f64 {
+        (**self).waited_s()
+    }
+}
+
 /// One process: a single rank (the decomposed run then equals an undivided system but
 /// for its periodic images, which become ghosts).
 #[derive(Debug, Clone, Copy, Default)]

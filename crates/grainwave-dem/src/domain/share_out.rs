@@ -79,7 +79,23 @@ impl<const D: usize, C: Comm> Decomposed<D, C> {
         let bodies = hilbert_sorted(bodies, &local_box);
         let ghosts = self.pick_ghosts(&bodies);
         let first = self.stats.share_outs == 0;
-        let sys = self.build_local(&bodies, &ghosts, local_box, carry, &states)?;
+        let built = self.build_local(&bodies, &ghosts, local_box, carry, &states);
+        // a rank whose build fails (say, a particle outside a wall) stops every rank here,
+        // before the others wait in the next step's messages
+        let mut failed = [if built.is_err() {
+            1.0 + self.comm.rank() as f64
+        } else {
+            0.0
+        }];
+        self.comm.max(&mut failed);
+        let sys = built?;
+        if failed[0] > 0.0 {
+            return Err(super::decomposed::invalid(format!(
+                "rank {} could not build its share of the system at step {} (its own message is on its output); every rank stops",
+                failed[0] as usize - 1,
+                sys.step_count
+            )));
+        }
         self.ref_pos = bodies.iter().map(|b| b.pos).collect();
         self.stats.owned = bodies.len();
         self.stats.ghosts = ghosts.len();

@@ -75,7 +75,15 @@ fn main() {
             if die == Some(d.comm().rank() as u64) && s == 10 {
                 std::process::exit(9);
             }
-            d.step().map_err(|e| format!("rank {}: {e}", d.comm().rank()))?;
+            if let Err(e) = d.step() {
+                // every rank stops at this step: each prints its message, and none exits
+                // (which makes mpirun kill the others) before all have
+                // one write, so that the ranks' lines do not interleave
+                let line = format!("error: rank {}: {e}\n", d.comm().rank());
+                let _ = std::io::Write::write_all(&mut std::io::stderr(), line.as_bytes());
+                d.comm().sum(&mut [0.0]);
+                std::process::exit(1);
+            }
         }
         if let Some(path) = &write_cp
             && let Some(sys) = d.gather_system().map_err(|e| e.to_string())?

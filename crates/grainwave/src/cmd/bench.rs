@@ -305,8 +305,20 @@ fn velocity_arm(s: &str) -> Result<grainwave_dem::contact::tangential::VelocityA
 /// `bench packing` under `mpirun`: the packing decomposed over the ranks, reported by rank 0.
 #[cfg(feature = "mpi")]
 fn packing_on_ranks(a: &PackingArgs, opt: &bench::PackingOptions) -> miette::Result<()> {
+    use grainwave_dem::domain::Comm;
     let comm = grainwave_mpi::MpiComm::init().ok_or_else(|| miette::miette!("MPI was initialised twice"))?;
-    let r = grainwave_sim::bench_ranks::packing_ranks(&a.file, opt, comm)?;
+    let r = match grainwave_sim::bench_ranks::packing_ranks(&a.file, opt, &comm) {
+        Ok(r) => r,
+        Err(e) => {
+            // every rank fails together (bad input reads the same everywhere; a failing step
+            // stops every rank at that step): each prints its message, then all exit
+            // one write, so that the ranks' lines do not interleave
+            let line = format!("error (rank {}): {}\n", comm.rank(), miette::Report::new(e));
+            let _ = std::io::Write::write_all(&mut std::io::stderr(), line.as_bytes());
+            comm.sum(&mut [0.0]);
+            std::process::exit(1);
+        }
+    };
     let Some(r) = r else { return Ok(()) };
     if a.json {
         println!("{}", serde_json::to_string_pretty(&r).expect("serialisable"));
