@@ -16,36 +16,44 @@ const NZ: usize = 12;
 /// One `mpirun` at a time: ranks that wait spin on their cores, and the tests run on 2.
 static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
-fn mpirun(ranks: usize, steps: u64, every: u64, extra: &[&str]) -> (EndState, String) {
+/// Starts the check binary on `ranks` MPI ranks (one `mpirun` at a time) and returns
+/// whether it succeeded, its standard output, and standard output and error together.
+fn run_check<S: AsRef<std::ffi::OsStr>>(ranks: usize, args: &[S]) -> (bool, String, String) {
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    static RUN: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-    let k = RUN.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    let dir = std::env::temp_dir().join(format!("grainwave-mpirun-{}-{k}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let out = dir.join("end.txt");
-    let mut cmd = Command::new("mpirun");
-    // Open MPI refuses root without these; --oversubscribe lets 3 ranks share 2 cores
-    cmd.env("OMPI_ALLOW_RUN_AS_ROOT", "1")
+    // Open MPI refuses root without the first two; oversubscribing lets 3 ranks share 2 cores
+    let o = Command::new("mpirun")
+        .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
         .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
         .env("OMPI_MCA_rmaps_base_oversubscribe", "1")
-        .args([
-            "-np",
-            &ranks.to_string(),
-            env!("CARGO_BIN_EXE_grainwave-mpi-check"),
-        ])
-        .args([NX, NY, NZ].map(|n| n.to_string()))
-        .args([steps.to_string(), every.to_string()])
-        .arg(&out)
-        .args(extra);
-    let o = cmd.output().unwrap_or_else(|e| {
-        panic!("cannot start `mpirun` ({e}): install Open MPI (Debian: apt-get install openmpi-bin libopenmpi-dev)")
-    });
-    let log = format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    );
-    assert!(o.status.success(), "mpirun -np {ranks} failed:\n{log}");
+        .args(["-np", &ranks.to_string(), env!("CARGO_BIN_EXE_grainwave-mpi-check")])
+        .args(args)
+        .output()
+        .unwrap_or_else(|e| {
+            panic!("cannot start `mpirun` ({e}): install Open MPI (Debian: apt-get install openmpi-bin libopenmpi-dev)")
+        });
+    let out = String::from_utf8_lossy(&o.stdout).into_owned();
+    let log = format!("{out}{}", String::from_utf8_lossy(&o.stderr));
+    (o.status.success(), out, log)
+}
+
+/// A fresh folder for one run's files.
+fn scratch(name: &str) -> std::path::PathBuf {
+    static RUN: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let k = RUN.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = std::env::temp_dir().join(format!("grainwave-mpirun-{name}-{}-{k}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The check scenario (NX × NY × NZ) on `ranks` ranks for `steps` steps: its end state.
+fn mpirun(ranks: usize, steps: u64, every: u64, extra: &[&str]) -> (EndState, String) {
+    let dir = scratch("run");
+    let out = dir.join("end.txt");
+    let mut args: Vec<String> = [NX, NY, NZ].map(|n| n.to_string()).to_vec();
+    args.extend([steps.to_string(), every.to_string(), out.display().to_string()]);
+    args.extend(extra.iter().map(|s| s.to_string()));
+    let (ok, _, log) = run_check(ranks, &args);
+    assert!(ok, "mpirun -np {ranks} failed:\n{log}");
     let st = EndState::from_text(&std::fs::read_to_string(&out).unwrap()).unwrap();
     std::fs::remove_dir_all(&dir).ok();
     (st, log)
@@ -153,35 +161,13 @@ fn contacts_keep_their_history_across_ranks_and_the_ledger_closes() {
 
 #[test]
 fn more_ranks_than_slabs_are_refused_with_the_most_the_box_allows() {
-    let dir = std::env::temp_dir().join(format!("grainwave-mpirun-refuse-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("refuse");
     let out = dir.join("end.txt");
-    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let o = Command::new("mpirun")
-        .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
-        .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
-        .env("OMPI_MCA_rmaps_base_oversubscribe", "1")
-        // 2 layers of 2.06 mm in a box of 4 spacings along each axis (8.2 mm): a halo of 2·1.03 mm
-        // + skin ≈ 2.25 mm allows 3 ranks
-        .args([
-            "-np",
-            "4",
-            env!("CARGO_BIN_EXE_grainwave-mpi-check"),
-            "2",
-            "2",
-            "2",
-            "10",
-            "0",
-        ])
-        .arg(&out)
-        .output()
-        .expect("mpirun");
-    let log = format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    );
-    assert!(!o.status.success(), "{log}");
+    // 2 layers of 2.06 mm in a box of 4 spacings along each axis (8.2 mm): a halo of
+    // 2·1.03 mm + skin ≈ 2.25 mm allows 3 ranks
+    let args = ["2", "2", "2", "10", "0", out.to_str().unwrap()];
+    let (ok, _, log) = run_check(4, &args);
+    assert!(!ok, "{log}");
     assert!(
         log.contains("4 ranks cannot split the box") && log.contains("at most 3 rank"),
         "{log}"
@@ -240,18 +226,10 @@ fn the_packing_benchmark_on_two_ranks_gives_the_undivided_energies() {
         ..Default::default()
     };
     let one = grainwave_sim::bench::packing(&file, &opt).unwrap();
-    let _one_at_a_time = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let o = Command::new("mpirun")
-        .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
-        .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
-        .args(["-np", "2", env!("CARGO_BIN_EXE_grainwave-mpi-check"), "--bench"])
-        .arg(&file)
-        .args(["20", "0.5"])
-        .output()
-        .expect("mpirun");
-    let log = String::from_utf8_lossy(&o.stdout);
-    assert!(o.status.success(), "{log}{}", String::from_utf8_lossy(&o.stderr));
-    let r: serde_json::Value = serde_json::from_str(log.trim()).unwrap();
+    let args = ["--bench", file.to_str().unwrap(), "20", "0.5"];
+    let (ok, out, log) = run_check(2, &args);
+    assert!(ok, "{log}");
+    let r: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
     let num = |k: &str| r[k].as_f64().unwrap_or_else(|| panic!("{k} in {r}"));
     assert_eq!(r["ranks"], 2);
     assert_eq!(r["particles"], 108_000);
@@ -278,35 +256,14 @@ fn the_packing_benchmark_on_two_ranks_gives_the_undivided_energies() {
 
 /// Runs the check binary and returns (success, output, whether the end state was written).
 fn mpirun_raw(ranks: usize, extra: &[&str]) -> (bool, String, bool) {
-    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    let dir = std::env::temp_dir().join(format!(
-        "grainwave-mpirun-raw-{}-{}",
-        std::process::id(),
-        extra.join("_")
-    ));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch("raw");
     let out = dir.join("end.txt");
-    let o = Command::new("mpirun")
-        .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
-        .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
-        .args([
-            "-np",
-            &ranks.to_string(),
-            env!("CARGO_BIN_EXE_grainwave-mpi-check"),
-        ])
-        .args(["25", "14", "12", "50", "0"])
-        .arg(&out)
-        .args(extra)
-        .output()
-        .expect("mpirun");
-    let log = format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    );
+    let mut args = vec!["25", "14", "12", "50", "0", out.to_str().unwrap()];
+    args.extend(extra);
+    let (ok, _, log) = run_check(ranks, &args);
     let written = out.exists() || out.with_extension("partial").exists();
     std::fs::remove_dir_all(&dir).ok();
-    (o.status.success(), log, written)
+    (ok, log, written)
 }
 
 #[test]

@@ -20,6 +20,15 @@ fn text(o: &Output) -> String {
     )
 }
 
+/// [`text`] on one line: miette wraps long lines and frames them with `│`.
+fn flat(o: &Output) -> String {
+    text(o)
+        .replace('│', " ")
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
 #[test]
 fn negative_values_are_refused_with_the_flag_and_its_range() {
     let tmp = tempfile::tempdir().unwrap();
@@ -152,12 +161,7 @@ fn several_mpi_ranks_are_refused_before_anything_is_written() {
             .current_dir(tmp.path())
             .output()
             .unwrap();
-        // miette wraps long lines: compare with single spaces
-        let t = text(&o)
-            .replace('│', " ")
-            .split_whitespace()
-            .collect::<Vec<_>>()
-            .join(" ");
+        let t = flat(&o);
         assert!(!o.status.success(), "{t}");
         assert!(
             t.contains("2 MPI ranks") && t.contains(var) && t.contains("--threads"),
@@ -172,11 +176,7 @@ fn several_mpi_ranks_are_refused_before_anything_is_written() {
         .current_dir(tmp.path())
         .output()
         .unwrap();
-    let t = text(&o)
-        .replace('│', " ")
-        .split_whitespace()
-        .collect::<Vec<_>>()
-        .join(" ");
+    let t = flat(&o);
     assert!(!o.status.success(), "{t}");
     assert!(t.contains("has no MPI") && t.contains("--features mpi"), "{t}");
     let o = Command::new(env!("CARGO_BIN_EXE_grainwave"))
